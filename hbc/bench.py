@@ -1,0 +1,69 @@
+"""Speed and memory, measured side by side in one run on the same states."""
+
+from __future__ import annotations
+
+import os
+import resource
+import time
+
+import mujoco
+import numpy as np
+
+from .config import HbcConfig
+from .cost import BalanceCost
+from .model import build
+from .posture import PostureKinematics
+from .rollout import Rollouts
+from .trial import run_trial, seeded_start
+
+
+def _cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
+def measure(model_name: str, config: HbcConfig, model_path=None, profile_path=None,
+            duration: float = 5.0, seed: int = 0, repeats: int = 3) -> dict:
+    model, profile, _ = build(model_name, model_path, None, profile_path)
+    kin = PostureKinematics(model, profile)
+    data = seeded_start(model, profile, np.random.default_rng(seed), kin)
+    cost = BalanceCost(profile, config.cost, 1.0)
+    ro = Rollouts(model, profile, config, cost)
+    state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+    z = np.repeat(profile.q_ref[profile.planned_qpos][None], ro.batch.nsim, axis=0)
+    target = kin.actuator_lengths(kin.target_qpos(z))[:, ro.ids]
+    n, steps = ro.batch.nsim, ro.steps
+    raw, full = [], []
+    for _ in range(repeats):  # interleaved, so drift hits both alike
+        t = time.perf_counter(); ro.raw_step(state, steps); raw.append(time.perf_counter() - t)
+        t = time.perf_counter(); ro.costs(state, target); full.append(time.perf_counter() - t)
+    raw_rate = n * steps / min(raw)
+    full_rate = n * steps / min(full)
+    cpu0, wall0 = _cpu(), time.perf_counter()
+    result = run_trial(model, profile, config, seed, duration)
+    cpu, wall = _cpu() - cpu0, time.perf_counter() - wall0
+    sim = result.steps * model.opt.timestep
+    threads = ro.batch.nthread
+    return {
+        "model": profile.name, "particles": n, "rollout_steps": steps,
+        "rollout_timestep": ro.model.opt.timestep, "threads": threads, "cpus": os.cpu_count(),
+        "raw_steps_per_s": raw_rate, "rollout_steps_per_s": full_rate, "rollout_ratio": full_rate / raw_rate,
+        "trial_sim_s": sim, "trial_wall_s": wall, "trial_cpu_s": cpu,
+        "sim_s_per_cpu_core_s": sim / cpu, "sim_s_per_wall_core_s": sim / (wall * threads),
+        "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "trial_diverged": result.diverged,
+    }
+
+
+def run_bench(model_name, config, model_path=None, profile_path=None, duration=5.0, seed=0):
+    r = measure(model_name, config, model_path, profile_path, duration, seed)
+    print(f"model {r['model']}: {r['particles']} particles x {r['rollout_steps']} steps of "
+          f"{r['rollout_timestep'] * 1000:.1f} ms, {r['threads']} threads on {r['cpus']} CPUs")
+    print(f"raw batched stepping     {r['raw_steps_per_s']:10.0f} steps/s")
+    print(f"rollouts (ctrl + cost)   {r['rollout_steps_per_s']:10.0f} steps/s   ratio {r['rollout_ratio']:.3f}")
+    print(f"healthy trial            {r['trial_sim_s']:.2f} sim s in {r['trial_wall_s']:.1f} s wall, "
+          f"{r['trial_cpu_s']:.1f} CPU s -> {r['sim_s_per_cpu_core_s']:.4f} sim s per CPU-core-s "
+          f"({r['sim_s_per_wall_core_s']:.4f} per wall-core-s)")
+    print(f"peak resident memory     {r['peak_rss_mib']:10.0f} MiB")
+    return r

@@ -1,0 +1,75 @@
+"""hbc command line: `hbc simulate`, `hbc bench`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import yaml
+
+from .config import apply_overrides, config_from_dict
+from .errors import HbcError
+
+
+def _config(args):
+    values = {}
+    if args.config:
+        try:
+            with open(args.config) as fh:
+                values = yaml.safe_load(fh) or {}
+        except OSError as e:
+            raise HbcError(f"cannot read config {args.config}: {e.strerror}") from None
+        except yaml.YAMLError as e:
+            raise HbcError(f"config {args.config} is not valid YAML: {str(e).splitlines()[0]}") from None
+    return config_from_dict(apply_overrides(values, args.set or []))
+
+
+def _common(p):
+    p.add_argument("--model", default="myofullbody", help="model profile: myofullbody (default), ms-human-700")
+    p.add_argument("--model-path", help="MJCF file of the model (required for ms-human-700)")
+    p.add_argument("--profile", help="a profile YAML of your own, instead of the shipped one")
+    p.add_argument("--config", help="YAML with controller/planner/cost settings (see hbc/config.py)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one setting, e.g. planner.particles=32")
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="hbc", description=__doc__)
+    sub = ap.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("simulate", help="run one seeded trial and write it as Parquet")
+    _common(s)
+    s.add_argument("--condition", default="healthy", help="healthy (default) or injured")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--duration", type=float, default=5.0, help="simulated seconds")
+    s.add_argument("--out", required=True, help="summary Parquet; frames go to <name>.frames.parquet")
+    s.add_argument("--quiet", action="store_true", help="no progress line")
+    b = sub.add_parser("bench", help="stepping, rollout and trial speed, measured side by side")
+    _common(b)
+    b.add_argument("--duration", type=float, default=5.0, help="simulated seconds of the trial measured")
+    b.add_argument("--seed", type=int, default=0)
+    return ap
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        config = _config(args)
+        if args.command == "simulate":
+            from .model import condition_by_name
+            from .simulate import simulate
+
+            row = simulate(args.model, condition_by_name(args.condition), args.seed, args.duration, config,
+                           args.out, args.model_path, args.profile, show_progress=not args.quiet)
+            print(f"{row['trial_id']}: {row['outcome']}"
+                  + (f", fall onset {row['fall_onset_time']:.3f} s" if row["fall_onset_time"] is not None else "")
+                  + f" ({row['wall_time']:.1f} s wall) -> {args.out}")
+        elif args.command == "bench":
+            from .bench import run_bench
+
+            run_bench(args.model, config, args.model_path, args.profile, args.duration, args.seed)
+    except HbcError as e:
+        print(f"hbc: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("\nhbc: interrupted, no output written", file=sys.stderr)
+        return 130
+    return 0

@@ -1,0 +1,147 @@
+"""Every planner, controller, cost and trial setting, with its default, in one place."""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import ConfigError
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    kp: float = 3000.0  # N per unit of length error normalised by the muscle's length range
+    kd: float = 600.0  # N per (length range / s)
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    particles: int = 16  # n
+    iterations: int = 1  # r
+    horizon: float = 0.3  # h, seconds of simulated time per rollout
+    execution: float = 0.05  # t_e, seconds the plan is executed before replanning
+    rollout_timestep: float = 0.004  # physics step inside rollouts (coarser than the model's)
+    top_k: int = 4
+    temperature: float = 0.1  # λ, on costs averaged over the horizon
+    sigma_scale: float = 1.0  # multiplies the profile's per-joint sampling spread
+    sigma_min: float = 0.1  # spread floor, as a fraction of the initial spread
+    warm_start: bool = True
+    include_mean: bool = True  # particle 0 rolls out the current mean
+    threads: int = 0  # rollout threads; 0 = all CPUs
+
+
+@dataclass(frozen=True)
+class CostWeights:
+    height: float = 300.0
+    rotation: float = 300.0
+    com_position: float = 300.0
+    com_velocity: float = 10.0
+    imitation: float = 1.0
+
+
+@dataclass(frozen=True)
+class HbcConfig:
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    cost: CostWeights = field(default_factory=CostWeights)
+    frame_rate: float = 500.0  # Hz of recorded frames
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def digest(self) -> str:
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+
+    def validate(self) -> "HbcConfig":
+        p, c = self.planner, self.controller
+        checks = [
+            (p.particles >= 1, "planner.particles", "must be >= 1", p.particles),
+            (p.iterations >= 1, "planner.iterations", "must be >= 1", p.iterations),
+            (p.horizon > 0, "planner.horizon", "must be > 0", p.horizon),
+            (p.execution > 0, "planner.execution", "must be > 0", p.execution),
+            (p.rollout_timestep > 0, "planner.rollout_timestep", "must be > 0", p.rollout_timestep),
+            (1 <= p.top_k <= p.particles, "planner.top_k", f"must be in [1, particles={p.particles}]", p.top_k),
+            (p.temperature > 0, "planner.temperature", "must be > 0", p.temperature),
+            (p.sigma_scale > 0, "planner.sigma_scale", "must be > 0", p.sigma_scale),
+            (0 <= p.sigma_min <= 1, "planner.sigma_min", "must be in [0, 1]", p.sigma_min),
+            (p.threads >= 0, "planner.threads", "must be >= 0", p.threads),
+            (c.kp >= 0, "controller.kp", "must be >= 0", c.kp),
+            (c.kd >= 0, "controller.kd", "must be >= 0", c.kd),
+            (self.frame_rate > 0, "frame_rate", "must be > 0", self.frame_rate),
+        ]
+        for w in dataclasses.fields(CostWeights):
+            v = getattr(self.cost, w.name)
+            checks.append((v >= 0, f"cost.{w.name}", "must be >= 0", v))
+        for ok, key, why, value in checks:
+            if not ok:
+                raise ConfigError(f"bad config value {key}={value!r}: {why}")
+        return self
+
+
+_SECTIONS = {"controller": ControllerConfig, "planner": PlannerConfig, "cost": CostWeights}
+
+
+def _build(cls, values: dict[str, Any], prefix: str):
+    if not isinstance(values, dict):
+        raise ConfigError(f"bad config value {prefix.rstrip('.')}: expected a mapping, got {values!r}")
+    known = {f.name: f for f in dataclasses.fields(cls)}
+    kwargs = {}
+    for key, value in values.items():
+        if key not in known:
+            raise ConfigError(f"unknown config key {prefix}{key} (known: {', '.join(known)})")
+        default = known[key].default
+        if isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected true or false")
+        elif isinstance(default, int):
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected an integer")
+        elif isinstance(default, float):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected a number")
+            value = float(value)
+        elif isinstance(default, str) and not isinstance(value, str):
+            raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected a string")
+        kwargs[key] = value
+    return cls(**kwargs)
+
+
+def config_from_dict(values: dict[str, Any] | None) -> HbcConfig:
+    values = dict(values or {})
+    kwargs = {}
+    for name, cls in _SECTIONS.items():
+        kwargs[name] = _build(cls, values.pop(name, {}) or {}, f"{name}.")
+    if "frame_rate" in values:
+        rate = values.pop("frame_rate")
+        if isinstance(rate, bool) or not isinstance(rate, (int, float)):
+            raise ConfigError(f"bad config value frame_rate={rate!r}: expected a number")
+        kwargs["frame_rate"] = float(rate)
+    if values:
+        raise ConfigError(f"unknown config key {sorted(values)[0]} (known: {', '.join([*_SECTIONS, 'frame_rate'])})")
+    return HbcConfig(**kwargs).validate()
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """'planner.particles=32' -> (['planner', 'particles'], 32)."""
+    import yaml
+
+    if "=" not in text:
+        raise ConfigError(f"bad --set {text!r}: expected KEY=VALUE, e.g. planner.particles=32")
+    key, raw = text.split("=", 1)
+    return key.strip().split("."), yaml.safe_load(raw)
+
+
+def apply_overrides(values: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    out = json.loads(json.dumps(values or {}))
+    for text in overrides:
+        path, value = parse_override(text)
+        node = out
+        for part in path[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"bad --set {text!r}: {part} is not a section")
+        node[path[-1]] = value
+    return out

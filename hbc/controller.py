@@ -1,0 +1,35 @@
+"""Low-level controller π(u | s, z): muscle-length PD -> force -> activation -> control."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from . import muscle
+from .config import ControllerConfig
+
+
+class LowLevelController:
+    def __init__(self, model: mujoco.MjModel, config: ControllerConfig, timestep: float):
+        self.params = muscle.MuscleParams.from_model(model)
+        self.config = config
+        self.timestep = timestep
+        self.ids = self.params.ids
+        self.act_adr = model.actuator_actadr[self.ids]
+        self.span = self.params.length_span
+
+    def desired_force(self, target_length, length, velocity) -> np.ndarray:
+        """f = min(0, kp·(l* − l)/l_range − kd·l̇/l_range): muscles only pull."""
+        c = self.config
+        f = (c.kp * (target_length - length) - c.kd * velocity) / self.span
+        return np.minimum(f, 0.0)
+
+    def control(self, target_length, length, velocity, act) -> np.ndarray:
+        """Controls in [0, 1] for every muscle; arrays (..., nmuscle)."""
+        f = self.desired_force(target_length, length, velocity)
+        a_star = muscle.activation_for_force(self.params, f, length, velocity)
+        return muscle.control_for_activation(self.params, a_star, act, self.timestep)
+
+    def control_data(self, target_length, data: mujoco.MjData) -> np.ndarray:
+        return self.control(target_length, data.actuator_length[self.ids],
+                            data.actuator_velocity[self.ids], data.act[self.act_adr])

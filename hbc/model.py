@@ -1,0 +1,156 @@
+"""Building a model for a trial: load it by profile, apply the named condition."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .errors import HbcError
+from .profile import Profile, load_profile_file, resolve, root_joints
+from .stance import balanced
+
+
+@dataclass(frozen=True)
+class Condition:
+    """A named change to the model. Anything changed is listed here and recorded."""
+
+    name: str = "healthy"
+    # muscle actuator name (or "group.side" of the profile, e.g. rectus_femoris.left) -> factor
+    muscle_force_scale: dict[str, float] = field(default_factory=dict)
+
+    def to_dict(self):
+        return {"name": self.name, "muscle_force_scale": dict(self.muscle_force_scale)}
+
+
+BUILTIN_CONDITIONS = {
+    "healthy": Condition("healthy"),
+    # left rectus femoris at 30 % of its force capacity (see docs/data.md)
+    "injured": Condition("injured", {"rectus_femoris.left": 0.3}),
+}
+
+
+def condition_by_name(name: str) -> Condition:
+    if name not in BUILTIN_CONDITIONS:
+        raise HbcError(f"unknown condition {name!r} (known: {', '.join(BUILTIN_CONDITIONS)})")
+    return BUILTIN_CONDITIONS[name]
+
+
+def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
+    spec = raw_profile["model"] or {}
+    name = raw_profile["name"]
+    if path is not None:
+        p = Path(path)
+    elif "package_model" in spec:
+        import musclemimic_models
+
+        return Path(musclemimic_models.get_xml_path(spec["package_model"]))
+    elif spec.get("path_env") and os.environ.get(spec["path_env"]):
+        p = Path(os.environ[spec["path_env"]])
+    else:
+        env = spec.get("path_env")
+        hint = f" or set {env}" if env else ""
+        raise HbcError(f"model {name!r} needs its MJCF file: pass --model-path{hint}")
+    if p.is_dir():
+        xmls = sorted(p.glob("*.xml"))
+        if len(xmls) != 1:
+            raise HbcError(f"model path {p} is a folder; name its entry .xml file")
+        p = xmls[0]
+    if not p.is_file():
+        raise HbcError(f"model file not found: {p}")
+    return p
+
+
+def _weld_root(spec: mujoco.MjSpec, model: mujoco.MjModel) -> None:
+    for j in root_joints(model):
+        spec.delete(spec.joint(model.joint(int(j)).name))
+
+
+def load_model(profile: str = "myofullbody", path=None, *, weld_root: bool = False) -> mujoco.MjModel:
+    """Compile the model a profile names. weld_root=True is a test copy with the
+    root joints removed (the pelvis fixed in the world), never used by a trial."""
+    raw = load_profile_file(profile)
+    xml = model_xml_path(raw, path)
+    try:
+        spec = mujoco.MjSpec.from_file(str(xml))
+        model = spec.compile()
+        if weld_root:
+            _weld_root(spec, model)
+            model = spec.compile()
+    except Exception as e:  # mujoco raises ValueError with multi-line messages
+        raise HbcError(f"cannot load model {xml}: {str(e).splitlines()[0]}") from None
+    return model
+
+
+def apply_condition(model: mujoco.MjModel, profile: Profile, condition: Condition) -> dict[str, float]:
+    """Scale muscle force capacity in place; return actuator name -> factor applied."""
+    applied = {}
+    for key, factor in condition.muscle_force_scale.items():
+        if not (isinstance(factor, (int, float)) and factor >= 0):
+            raise HbcError(f"condition {condition.name}: factor for {key} must be a number >= 0, got {factor!r}")
+        if "." in key:
+            group, side = key.split(".", 1)
+            if group not in profile.muscle_groups or side not in ("left", "right"):
+                raise HbcError(f"condition {condition.name}: profile {profile.name} has no muscle group {key!r}")
+            ids = profile.muscle_groups[group][side]
+        else:
+            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, key)
+            if i < 0:
+                raise HbcError(f"condition {condition.name}: the model has no muscle named {key!r}")
+            ids = [i]
+        for i in ids:
+            for prm in (model.actuator_gainprm, model.actuator_biasprm):
+                # force < 0 means "derive from scale / acc0": scale that instead
+                col = 2 if prm[i, 2] > 0 else 3
+                prm[i, col] *= factor
+            applied[model.actuator(int(i)).name] = float(factor)
+    return applied
+
+
+def build(profile_name: str = "myofullbody", path=None, condition: Condition | None = None,
+          profile_path: str | None = None, *, weld_root: bool = False):
+    """(model, profile, applied changes) for a trial."""
+    raw = load_profile_file(profile_path or profile_name)
+    model = load_model(profile_path or profile_name, path, weld_root=weld_root)
+    profile = resolve(raw, model)
+    if not weld_root:  # a welded copy has no root to lean
+        profile = balanced(model, profile)
+    applied = apply_condition(model, profile, condition or Condition())
+    return model, profile, applied
+
+
+def vertical_root_dof(model: mujoco.MjModel) -> int:
+    """qpos address that moves the whole body up."""
+    d = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, d)
+    for j in root_joints(model):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+            return int(model.jnt_qposadr[j]) + 2
+    for j in root_joints(model):
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE and abs(d.xaxis[j][2]) > 0.9:
+            return int(model.jnt_qposadr[j])
+    raise HbcError("cannot find a vertical root joint to place the model on the ground")
+
+
+def place_on_ground(model: mujoco.MjModel, data: mujoco.MjData, profile: Profile) -> None:
+    """Shift the body vertically so its lowest foot geom is `ground_clearance` above the floor."""
+    adr = vertical_root_dof(model)
+    sign = 1.0
+    d = mujoco.MjData(model)
+    d.qpos[:] = data.qpos
+    mujoco.mj_kinematics(model, d)
+    j = [j for j in root_joints(model) if model.jnt_qposadr[j] == adr or model.jnt_type[j] == 0][0]
+    if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE:
+        sign = float(np.sign(d.xaxis[j][2]))
+    floor = [g for g in range(model.ngeom) if model.geom_bodyid[g] == 0]
+    feet = [g for g in range(model.ngeom) if model.geom_bodyid[g] in profile.feet
+            and (model.geom_contype[g] or model.geom_conaffinity[g])]
+    if not feet:
+        raise HbcError(f"profile {profile.name}: the foot bodies have no collision geoms")
+    mujoco.mj_forward(model, d)
+    fromto = np.zeros(6)
+    gap = min(mujoco.mj_geomDistance(model, d, f, g, 1.0, fromto) for f in floor for g in feet)
+    data.qpos[adr] += sign * (profile.ground_clearance - gap)

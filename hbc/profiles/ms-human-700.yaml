@@ -1,0 +1,58 @@
+# Model profile: MS-Human-700, the paper's model. Users point to their own download.
+name: ms-human-700
+model:
+  path_env: HBC_MS_HUMAN_700    # default path, if --model-path is not given
+forward: [1, 0, 0]              # the body faces +x
+bodies:
+  head: head_neck
+  pelvis: pelvis
+  feet: [calcn_r, toes_r, talus_r, calcn_l, toes_l, talus_l]
+support_points:
+  - {name: heel_r, site: calcn_site_r, contact_bodies: [calcn_r]}
+  - {name: toe_r, site: toes_site_r, contact_bodies: [toes_r]}
+  - {name: heel_l, site: calcn_site_l, contact_bodies: [calcn_l]}
+  - {name: toe_l, site: toes_site_l, contact_bodies: [toes_l]}
+planned_joints:
+  hip_flexion_r: 0.08
+  hip_flexion_l: 0.08
+  hip_adduction_r: 0.04
+  hip_adduction_l: 0.04
+  knee_angle_r: 0.08
+  knee_angle_l: 0.08
+  ankle_angle_r: 0.08
+  ankle_angle_l: 0.08
+  subtalar_angle_r: 0.04
+  subtalar_angle_l: 0.04
+  L5_S1_FE: 0.05
+  L5_S1_LB: 0.03
+posture:
+  keyframe: 0
+  qpos: {}
+  lean: auto                    # lean about the ankles until the CoM is over the support centroid
+  lean_joints: [ankle_angle_r, ankle_angle_l]
+  com_offset: 0.0               # m in front of the centroid
+start:
+  perturbation_std: 0.02
+  ground_clearance: 0.0005
+muscles:
+  rectus_femoris: {left: [recfem_l], right: [recfem_r]}
+  gluteus_maximus: {left: [glmax1_l, glmax2_l, glmax3_l], right: [glmax1_r, glmax2_r, glmax3_r]}
+  gluteus_medius: {left: [glmed1_l, glmed2_l, glmed3_l], right: [glmed1_r, glmed2_r, glmed3_r]}
+  gluteus_minimus: {left: [glmin1_l, glmin2_l, glmin3_l], right: [glmin1_r, glmin2_r, glmin3_r]}
+  tibialis_anterior: {left: [tibant_l], right: [tibant_r]}
+  peroneus_longus: {left: [perlong_l], right: [perlong_r]}
+  gastrocnemius_medialis: {left: [gasmed_l], right: [gasmed_r]}
+  gastrocnemius_lateralis: {left: [gaslat140_l], right: [gaslat140_r]}
+  soleus: {left: [soleus_l], right: [soleus_r]}
+emg_muscles: [tibialis_anterior, peroneus_longus, gastrocnemius_medialis, gastrocnemius_lateralis, soleus]
+hip_flexion: {left: hip_flexion_l, right: hip_flexion_r}
+regions:
+  head: [head_neck]
+  hand: ["proximal_row_?", "hand_?"]
+  forearm: ["ulna_?", "radius_?"]
+  upper_arm: ["humerus_?"]
+  pelvis: [pelvis]
+  thigh: ["femur_?", "patella_?"]
+  shank: ["tibia_?"]
+  foot: ["talus_?", "calcn_?", "toes_?"]
+  trunk: ["thoracic*", "rib*", sternum, "lumbar*", sacrum, "Abd*", "clav*", "scap*", "humphant*"]

@@ -1,0 +1,61 @@
+# Model profile: everything HBC needs to know about MyoFullBody (musclemimic-models).
+name: myofullbody
+model:
+  package: musclemimic-models   # loaded with musclemimic_models.get_xml_path(<package_model>)
+  package_model: myofullbody
+forward: [0, -1, 0]             # the body faces -y at the start
+bodies:
+  head: head
+  pelvis: pelvis
+  feet: [calcn_r, toes_r, talus_r, calcn_l, toes_l, talus_l]   # may touch the ground while standing
+support_points:                 # heel and toe markers; hull of those in contact = support polygon
+  - {name: heel_r, site: RCAL, contact_bodies: [calcn_r]}
+  - {name: toe_r, site: RTOE, contact_bodies: [toes_r]}
+  - {name: mt5_r, site: RMT5, contact_bodies: [calcn_r, toes_r]}
+  - {name: heel_l, site: LCAL, contact_bodies: [calcn_l]}
+  - {name: toe_l, site: LTOE, contact_bodies: [toes_l]}
+  - {name: mt5_l, site: LMT5, contact_bodies: [calcn_l, toes_l]}
+planned_joints:                 # z: target coordinates the planner samples, with sampling spread (rad)
+  hip_flexion_r: 0.08
+  hip_flexion_l: 0.08
+  hip_adduction_r: 0.04
+  hip_adduction_l: 0.04
+  knee_angle_r: 0.08
+  knee_angle_l: 0.08
+  ankle_angle_r: 0.08
+  ankle_angle_l: 0.08
+  subtalar_angle_r: 0.04
+  subtalar_angle_l: 0.04
+  flex_extension: 0.05
+  lat_bending: 0.03
+posture:                        # natural standing posture q_ref: keyframe plus overrides (rad)
+  keyframe: 0
+  qpos: {}
+  lean: auto                    # lean about the ankles until the CoM is over the support centroid
+  lean_joints: [ankle_angle_r, ankle_angle_l]
+  com_offset: 0.0               # m in front of the centroid
+start:
+  perturbation_std: 0.02        # rad, seeded noise on the planned joints of the start posture
+  ground_clearance: 0.0005      # m between the lowest foot geom and the floor when placed
+muscles:
+  rectus_femoris: {left: [recfem_l], right: [recfem_r]}
+  gluteus_maximus: {left: [glmax1_l, glmax2_l, glmax3_l], right: [glmax1_r, glmax2_r, glmax3_r]}
+  gluteus_medius: {left: [glmed1_l, glmed2_l, glmed3_l], right: [glmed1_r, glmed2_r, glmed3_r]}
+  gluteus_minimus: {left: [glmin1_l, glmin2_l, glmin3_l], right: [glmin1_r, glmin2_r, glmin3_r]}
+  tibialis_anterior: {left: [tibant_l], right: [tibant_r]}
+  peroneus_longus: {left: [perlong_l], right: [perlong_r]}
+  gastrocnemius_medialis: {left: [gasmed_l], right: [gasmed_r]}
+  gastrocnemius_lateralis: {left: [gaslat_l], right: [gaslat_r]}
+  soleus: {left: [soleus_l], right: [soleus_r]}
+emg_muscles: [tibialis_anterior, peroneus_longus, gastrocnemius_medialis, gastrocnemius_lateralis, soleus]
+hip_flexion: {left: hip_flexion_l, right: hip_flexion_r}
+regions:                        # body -> body region, first matching glob wins
+  head: [head, neck, head_attach]
+  hand: ["*mc_?", "*ph_?", "*thumb_?", "lunate_?", "scaphoid_?", "pisiform_?", "triquetrum_?", "capitate_?", "trapezium_?", "trapezoid_?", "hamate_?"]
+  forearm: ["ulna_?", "radius_?"]
+  upper_arm: ["humerus_?"]
+  pelvis: [pelvis]
+  thigh: ["femur_?", "patella_?"]
+  shank: ["tibia_?"]
+  foot: ["talus_?", "calcn_?", "toes_?"]
+  trunk: ["Full Body", sacrum, "lumbar*", Abdomen, torso, thorax, cervical_spine, root, bimanual_attachment, "clav*", "scap*", "humphant*"]

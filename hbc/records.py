@@ -1,0 +1,117 @@
+"""Trial records as Parquet: one summary row per trial and its frames (schema in docs/data.md).
+Files are written under a temporary name and renamed, so an interrupted run leaves none."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from .errors import HbcError
+
+CONTACT = pa.struct([("body", pa.string()), ("part", pa.string()), ("force", pa.float64()),
+                     ("x", pa.float64()), ("y", pa.float64()), ("z", pa.float64())])
+
+TRIAL_SCHEMA = pa.schema([
+    ("trial_id", pa.string()), ("model", pa.string()), ("condition", pa.string()),
+    ("condition_changes", pa.string()), ("seed", pa.int64()), ("duration", pa.float64()),
+    ("outcome", pa.string()), ("standing_time", pa.float64()),
+    ("fall_onset_time", pa.float64()), ("contact_time", pa.float64()), ("fall_duration", pa.float64()),
+    ("contact_body", pa.string()), ("contact_body_part", pa.string()),
+    ("contact_x", pa.float64()), ("contact_y", pa.float64()), ("contact_z", pa.float64()),
+    ("wall_time", pa.float64()), ("sim_steps", pa.int64()),
+    ("particles", pa.int64()), ("iterations", pa.int64()), ("horizon", pa.float64()),
+    ("execution", pa.float64()), ("rollout_timestep", pa.float64()),
+    ("config", pa.string()), ("config_hash", pa.string()), ("versions", pa.string()),
+])
+
+FRAME_SCHEMA = pa.schema([
+    ("trial_id", pa.string()), ("frame", pa.int32()), ("time", pa.float64()),
+    ("com_x", pa.float64()), ("com_y", pa.float64()), ("com_z", pa.float64()),
+    ("com_vx", pa.float64()), ("com_vy", pa.float64()),
+    ("support_cx", pa.float64()), ("support_cy", pa.float64()), ("com_inside", pa.bool_()),
+    ("support_points", pa.list_(pa.float32())), ("points_in_contact", pa.list_(pa.bool_())),
+    ("qpos", pa.list_(pa.float64())), ("qvel", pa.list_(pa.float64())),
+    ("muscle_force", pa.list_(pa.float32())), ("activation", pa.list_(pa.float32())),
+    ("contacts", pa.list_(CONTACT)), ("plan_cost", pa.float64()),
+])
+
+
+def package_versions() -> dict[str, str]:
+    out = {}
+    for name in ("hbc", "mujoco", "numpy", "musclemimic-models", "pyarrow"):
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = "unknown"
+    return out
+
+
+def frames_path(out: str | os.PathLike) -> Path:
+    """trial.parquet -> trial.frames.parquet"""
+    p = Path(out)
+    return p.with_name(p.name[: -len(".parquet")] + ".frames.parquet" if p.name.endswith(".parquet")
+                       else p.name + ".frames.parquet")
+
+
+def frames_table(trial_id: str, frames) -> pa.Table:
+    n = len(frames.time)
+    com = np.array(frames.com).reshape(n, 3)
+    vel = np.array(frames.com_velocity).reshape(n, 2)
+    cen = np.array(frames.support_centroid).reshape(n, 2)
+    contacts = [[{"body": c["body"], "part": c["part"], "force": float(c["force"]),
+                  "x": c["pos"][0], "y": c["pos"][1], "z": c["pos"][2]} for c in fc] for fc in frames.contacts]
+    cols = {
+        "trial_id": [trial_id] * n, "frame": np.arange(n, dtype=np.int32), "time": frames.time,
+        "com_x": com[:, 0], "com_y": com[:, 1], "com_z": com[:, 2], "com_vx": vel[:, 0], "com_vy": vel[:, 1],
+        "support_cx": cen[:, 0], "support_cy": cen[:, 1], "com_inside": frames.com_inside,
+        "support_points": [np.asarray(p, np.float32).ravel() for p in frames.support_points],
+        "points_in_contact": [np.asarray(p, bool) for p in frames.points_in_contact],
+        "qpos": frames.qpos, "qvel": frames.qvel,
+        "muscle_force": frames.muscle_force, "activation": frames.activation,
+        "contacts": contacts, "plan_cost": frames.plan_cost,
+    }
+    return pa.table({k: pa.array(v, type=FRAME_SCHEMA.field(k).type) for k, v in cols.items()},
+                    schema=FRAME_SCHEMA)
+
+
+def trial_table(rows: list[dict]) -> pa.Table:
+    return pa.Table.from_pylist(rows, schema=TRIAL_SCHEMA)
+
+
+def with_metadata(table: pa.Table, meta: dict[str, object]) -> pa.Table:
+    encoded = {f"hbc.{k}".encode(): json.dumps(v).encode() for k, v in meta.items()}
+    return table.replace_schema_metadata({**(table.schema.metadata or {}), **encoded})
+
+
+def write_atomic(table: pa.Table, path: str | os.PathLike) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        pq.write_table(table, tmp, compression="zstd")
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def read_table(path: str | os.PathLike) -> pa.Table:
+    try:
+        return pq.read_table(path)
+    except FileNotFoundError:
+        raise HbcError(f"missing Parquet file: {path}") from None
+    except (pa.ArrowInvalid, OSError) as e:
+        raise HbcError(f"unreadable Parquet file {path}: {str(e).splitlines()[0]}") from None
+
+
+def metadata(table: pa.Table) -> dict[str, object]:
+    meta = table.schema.metadata or {}
+    return {k.decode()[4:]: json.loads(v) for k, v in meta.items() if k.startswith(b"hbc.")}

@@ -1,0 +1,79 @@
+"""Planner rollouts: every particle stepped together in a mujoco.batch.Batch, the
+low-level controller and the cost vectorised across particles."""
+
+from __future__ import annotations
+
+import copy
+
+import mujoco
+import mujoco.batch
+import numpy as np
+
+from .config import HbcConfig
+from .controller import LowLevelController
+from .cost import BalanceCost, state_from_arrays
+from .profile import Profile
+
+VEL = mujoco.mjtStage.mjSTAGE_VEL.value
+# a simulation MuJoCo had to reset because its state blew up
+_BAD_WARNINGS = [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+                                  mujoco.mjtWarning.mjWARN_BADQACC)]
+
+
+def rollout_model(model: mujoco.MjModel, timestep: float) -> mujoco.MjModel:
+    m = copy.copy(model)
+    m.opt.timestep = max(timestep, model.opt.timestep)
+    return m
+
+
+class Rollouts:
+    def __init__(self, model: mujoco.MjModel, profile: Profile, config: HbcConfig, cost: BalanceCost):
+        p = config.planner
+        self.model = rollout_model(model, p.rollout_timestep)
+        self.profile = profile
+        self.cost = cost
+        self.steps = max(1, int(round(p.horizon / self.model.opt.timestep)))
+        self.controller = LowLevelController(self.model, config.controller, self.model.opt.timestep)
+        self.batch = mujoco.batch.Batch(self.model, p.particles, nthread=p.threads, persistent=True)
+        b = self.batch
+        self.qpos, self.act, self.ctrl = b.bind("qpos"), b.bind("act"), b.bind("ctrl")
+        self.length, self.velocity = b.bind("actuator_length"), b.bind("actuator_velocity")
+        self.xpos, self.xmat, self.com = b.bind("xpos"), b.bind("xmat"), b.bind("subtree_com")
+        self.ids, self.act_adr = self.controller.ids, self.controller.act_adr
+        self._bad_before = np.zeros(p.particles, dtype=np.int64)
+
+    def raw_step(self, state: np.ndarray, steps: int) -> None:
+        """Stepping with constant controls, no controller or cost: the speed reference."""
+        self.batch.state[:] = state
+        self.batch.forward(stage=VEL)
+        for _ in range(steps):
+            self.batch.step(stage=VEL)
+
+    def costs(self, state: np.ndarray, target_length: np.ndarray) -> np.ndarray:
+        """Mean cost per step over the horizon for each particle's muscle-length target."""
+        b = self.batch
+        b.state[:] = state
+        b.forward(stage=VEL)
+        n = b.nsim
+        total = np.zeros(n)
+        dead = np.zeros(n, bool)
+        com_prev = self.com[:, 0, :2].copy()
+        dt = self.model.opt.timestep
+        for _ in range(self.steps):
+            u = self.controller.control(target_length, self.length[:, self.ids],
+                                        self.velocity[:, self.ids], self.act[:, self.act_adr])
+            self.ctrl[:, self.ids] = u
+            try:
+                b.step(stage=VEL)
+            except mujoco.batch.SimulationError as e:
+                dead[e.ids] = True
+            com_xy = self.com[:, 0, :2]
+            s = state_from_arrays(self.profile, self.xpos, self.xmat, self.com, self.qpos,
+                                  (com_xy - com_prev) / dt)
+            com_prev = com_xy.copy()
+            total += self.cost(s)
+        bad = self.batch.warning[:, _BAD_WARNINGS, 0].sum(axis=1)
+        dead |= bad > self._bad_before
+        self._bad_before = bad.copy()
+        dead |= ~np.isfinite(total) | ~np.isfinite(self.qpos).all(axis=1)
+        return np.where(dead, np.inf, total / self.steps)

@@ -1,0 +1,92 @@
+"""The natural standing posture q_ref, balanced over the feet.
+
+A model's keyframe need not stand: MyoFullBody's puts the CoM 5-7 cm behind the centre
+of its feet, so it tips backwards under any posture-holding control. With
+`posture.lean: auto` the profile's posture is leaned about the ankles (ankles flexed by
+δ, the root turned back by δ so the feet stay flat) until the CoM lies over the support
+centroid plus `posture.com_offset` metres along the facing direction.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import mujoco
+import numpy as np
+
+from .cost import support_point_positions
+from .errors import ProfileError
+from .profile import Profile, root_joints
+
+
+def _rotate_root(model, q: np.ndarray, axis: np.ndarray, angle: float) -> None:
+    for j in root_joints(model):
+        adr = model.jnt_qposadr[j]
+        if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
+            rot = np.zeros(4)
+            mujoco.mju_axisAngle2Quat(rot, axis, angle)
+            out = np.zeros(4)
+            mujoco.mju_mulQuat(out, rot, q[adr + 3: adr + 7])
+            q[adr + 3: adr + 7] = out
+            return
+    d = mujoco.MjData(model)
+    d.qpos[:] = q
+    mujoco.mj_kinematics(model, d)
+    hinges = [j for j in root_joints(model) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
+    if not hinges:
+        raise ProfileError("posture.lean needs a free root joint or a root hinge about the lateral axis")
+    j = max(hinges, key=lambda j: abs(d.xaxis[j] @ axis))
+    q[model.jnt_qposadr[j]] += angle * np.sign(d.xaxis[j] @ axis)
+
+
+def leaned(model, profile: Profile, ankles: list[int], delta: float) -> np.ndarray:
+    q = profile.q_ref.copy()
+    d = mujoco.MjData(model)
+    d.qpos[:] = q
+    mujoco.mj_kinematics(model, d)
+    lateral = np.cross([0.0, 0.0, 1.0], profile.forward)
+    lateral /= np.linalg.norm(lateral)
+    for j in ankles:
+        # undo, at the foot, the root's turn by delta about the lateral axis
+        q[model.jnt_qposadr[j]] -= delta * np.sign(d.xaxis[j] @ lateral)
+    _rotate_root(model, q, lateral, delta)
+    return q
+
+
+def com_offset(model, profile: Profile, q: np.ndarray) -> float:
+    """(CoM − support centroid) along the facing direction, at posture q."""
+    d = mujoco.MjData(model)
+    d.qpos[:] = q
+    mujoco.mj_kinematics(model, d)
+    mujoco.mj_comPos(model, d)
+    points = support_point_positions(profile, d.xpos[None], d.xmat[None])[0]
+    return float((d.subtree_com[0, :2] - points[:, :2].mean(axis=0)) @ profile.forward[:2])
+
+
+def balanced(model, profile: Profile) -> Profile:
+    posture = profile.raw.get("posture") or {}
+    if posture.get("lean") != "auto":
+        return profile
+    names = posture.get("lean_joints")
+    if not names:
+        raise ProfileError(f"profile {profile.name}: posture.lean auto needs posture.lean_joints (the ankles)")
+    ankles = []
+    for n in names:
+        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)
+        if j < 0:
+            raise ProfileError(f"profile {profile.name}: the model has no joint named {n!r}")
+        ankles.append(j)
+    want = float(posture.get("com_offset", 0.0))
+    lo, hi = -0.3, 0.3
+    f_lo = com_offset(model, profile, leaned(model, profile, ankles, lo)) - want
+    f_hi = com_offset(model, profile, leaned(model, profile, ankles, hi)) - want
+    if f_lo * f_hi > 0:
+        raise ProfileError(f"profile {profile.name}: no lean within ±0.3 rad puts the CoM over the feet")
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        f_mid = com_offset(model, profile, leaned(model, profile, ankles, mid)) - want
+        if f_mid * f_lo > 0:
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return dataclasses.replace(profile, q_ref=leaned(model, profile, ankles, 0.5 * (lo + hi)))

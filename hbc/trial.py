@@ -1,0 +1,196 @@
+"""One seeded trial: place the body, plan and control it, record frames."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+from . import support
+from .config import HbcConfig
+from .controller import LowLevelController
+from .cost import BalanceCost, state_from_arrays, support_point_positions
+from .model import Condition, place_on_ground
+from .planner import MPPI
+from .posture import PostureKinematics
+from .profile import Profile
+from .rollout import Rollouts
+
+_BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+@dataclass
+class Frames:
+    """Recorded frames, one entry per frame (lists become Parquet columns)."""
+
+    time: list = field(default_factory=list)
+    com: list = field(default_factory=list)
+    com_velocity: list = field(default_factory=list)
+    support_centroid: list = field(default_factory=list)
+    com_inside: list = field(default_factory=list)
+    support_points: list = field(default_factory=list)  # (m, 3) positions
+    points_in_contact: list = field(default_factory=list)  # (m,) bool
+    qpos: list = field(default_factory=list)
+    qvel: list = field(default_factory=list)
+    muscle_force: list = field(default_factory=list)
+    activation: list = field(default_factory=list)
+    contacts: list = field(default_factory=list)  # list of dict(body, part, force, pos)
+    plan_cost: list = field(default_factory=list)
+
+
+@dataclass
+class TrialResult:
+    frames: Frames
+    diverged: bool
+    wall_time: float
+    start_support_points: np.ndarray
+    steps: int
+
+
+def seeded_start(model, profile: Profile, rng: np.random.Generator, kin: PostureKinematics) -> mujoco.MjData:
+    data = mujoco.MjData(model)
+    q = profile.q_ref.copy()
+    noise = rng.normal(0.0, profile.perturbation_std, profile.nz)
+    lo, hi = profile.planned_range.T
+    q[profile.planned_qpos] = np.clip(q[profile.planned_qpos] + noise, lo, hi)
+    data.qpos[:] = kin.couple(q[None])[0]
+    place_on_ground(model, data, profile)
+    mujoco.mj_forward(model, data)
+    return data
+
+
+def ground_contacts(model, data, profile: Profile) -> list[dict]:
+    """Body–ground contacts, summed per body: body id, region, normal force, mean position."""
+    per_body: dict[int, list] = {}
+    f6 = np.zeros(6)
+    for i in range(data.ncon):
+        c = data.contact[i]
+        b1, b2 = model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2]
+        if (b1 == 0) == (b2 == 0):
+            continue
+        body = int(b2 if b1 == 0 else b1)
+        mujoco.mj_contactForce(model, data, i, f6)
+        entry = per_body.setdefault(body, [0.0, np.zeros(3), 0])
+        entry[0] += abs(f6[0])
+        entry[1] += c.pos
+        entry[2] += 1
+    return [dict(body=model.body(b).name, part=profile.body_region[b], force=f,
+                 pos=(p / k).tolist()) for b, (f, p, k) in sorted(per_body.items())]
+
+
+def support_polygon(profile: Profile, points: np.ndarray, contacts: list[dict], model) -> tuple:
+    touching = {mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, c["body"]) for c in contacts}
+    in_contact = np.array([any(b in touching for b in p.contact_bodies) for p in profile.support_points])
+    hull = support.convex_hull(points[in_contact, :2]) if in_contact.any() else np.zeros((0, 2))
+    return hull, in_contact
+
+
+class Progress:
+    def __init__(self, duration: float, stream=sys.stderr, every: float = 2.0):
+        self.duration, self.stream, self.every = duration, stream, every
+        self.start = time.perf_counter()
+        self.last = -np.inf
+
+    def __call__(self, t: float, best_cost: float, final: bool = False):
+        wall = time.perf_counter() - self.start
+        if not final and wall - self.last < self.every:
+            return
+        self.last = wall
+        eta = wall / t * (self.duration - t) if t > 0 else float("nan")
+        self.stream.write(f"\rsim {t:6.2f}/{self.duration:.2f} s  wall {wall:7.1f} s  "
+                          f"ETA {eta:6.0f} s  best cost {best_cost:9.3f}" + ("\n" if final else ""))
+        self.stream.flush()
+
+
+def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
+              progress: Callable | None = None) -> TrialResult:
+    start_wall = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    kin = PostureKinematics(model, profile)
+    data = seeded_start(model, profile, rng, kin)
+    ref = mujoco.MjData(model)
+    ref.qpos[:] = profile.q_ref
+    place_on_ground(model, ref, profile)
+    mujoco.mj_kinematics(model, ref)
+    ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
+    standing_height = float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())
+
+    cost = BalanceCost(profile, config.cost, standing_height)
+    controller = LowLevelController(model, config.controller, model.opt.timestep)
+    rollouts = Rollouts(model, profile, config, cost)
+    lo, hi = profile.planned_range.T
+    planner = MPPI(config.planner, profile.planned_sigma, lo, hi, rng)
+
+    dt = model.opt.timestep
+    nsteps = int(round(duration / dt))
+    exec_steps = max(1, int(round(config.planner.execution / dt)))
+    frame_stride = max(1, int(round(1.0 / (config.frame_rate * dt))))
+    nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION)
+    state = np.empty(nstate)
+    mean = profile.q_ref[profile.planned_qpos].copy()
+    sigma = None
+    target_length = None
+    best_cost = float("nan")
+    frames = Frames()
+    start_points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
+    diverged = False
+    ids = controller.ids
+
+    def plan():
+        nonlocal mean, sigma, target_length, best_cost
+        mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+
+        def score(z):
+            return rollouts.costs(state, kin.actuator_lengths(kin.target_qpos(z))[:, ids])
+
+        result = planner.optimise(score, mean, sigma if config.planner.warm_start else None)
+        if config.planner.warm_start:
+            mean, sigma = result.mean, None
+        best_cost = result.best_cost
+        target_length = kin.actuator_lengths(kin.target_qpos(result.mean[None]))[0, ids]
+
+    def record():
+        mujoco.mj_subtreeVel(model, data)
+        contacts = ground_contacts(model, data, profile)
+        points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
+        hull, in_contact = support_polygon(profile, points, contacts, model)
+        com = data.subtree_com[0].copy()
+        frames.time.append(float(data.time))
+        frames.com.append(com)
+        frames.com_velocity.append(data.subtree_linvel[0, :2].copy())
+        frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
+        frames.com_inside.append(support.contains(hull, com[:2]))
+        frames.support_points.append(points)
+        frames.points_in_contact.append(in_contact)
+        frames.qpos.append(data.qpos.copy())
+        frames.qvel.append(data.qvel.copy())
+        frames.muscle_force.append(data.actuator_force[ids].astype(np.float32))
+        frames.activation.append(data.act[controller.act_adr].astype(np.float32))
+        frames.contacts.append(contacts)
+        frames.plan_cost.append(best_cost)
+
+    step = 0
+    for step in range(nsteps):
+        if step % exec_steps == 0:
+            plan()
+        mujoco.mj_step1(model, data)
+        if step % frame_stride == 0:
+            record()
+        data.ctrl[ids] = controller.control_data(target_length, data)
+        mujoco.mj_step2(model, data)
+        if any(data.warning[w].number for w in _BAD) or not np.isfinite(data.qpos).all():
+            diverged = True
+            break
+        if progress is not None:
+            progress(data.time, best_cost)
+    if not diverged:
+        mujoco.mj_forward(model, data)
+        record()
+    if progress is not None:
+        progress(data.time, best_cost, final=True)
+    return TrialResult(frames=frames, diverged=diverged, wall_time=time.perf_counter() - start_wall,
+                       start_support_points=start_points, steps=step + 1)

@@ -1,0 +1,85 @@
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pyarrow.parquet as pq
+import pytest
+
+from hbc.cli import main
+
+FAST = ["--set", "planner.particles=4", "--set", "planner.horizon=0.02", "--set", "planner.top_k=2",
+        "--set", "planner.execution=0.02"]
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "hbc", *args], capture_output=True, text=True, timeout=300)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--model", "robot-dog"], "unknown model or profile 'robot-dog'"),
+    (["--set", "planner.particles=-3"], "planner.particles"),
+    (["--set", "planner.flux=3"], "unknown config key planner.flux"),
+    (["--condition", "zombie"], "unknown condition 'zombie'"),
+    (["--duration", "-1"], "--duration"),
+    (["--profile", "nowhere.yaml"], "nowhere.yaml: file not found"),
+])
+def test_bad_input_is_one_line_and_nonzero(tmp_path, capsys, args, message):
+    out = tmp_path / "t.parquet"
+    assert main(["simulate", "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+    assert not out.exists()
+
+
+def test_bad_profile_file(tmp_path, capsys):
+    bad = tmp_path / "p.yaml"
+    bad.write_text("name: x\nmodel: {}\n")
+    assert main(["simulate", "--profile", str(bad), "--out", str(tmp_path / "t.parquet")]) == 2
+    assert "missing key 'bodies'" in capsys.readouterr().err
+
+
+def test_short_trial_end_to_end(tmp_path):
+    out = tmp_path / "trial.parquet"
+    r = _run("simulate", "--seed", "3", "--duration", "0.1", "--out", str(out), *FAST)
+    assert r.returncode == 0, r.stderr
+    assert "sim" in r.stderr and "best cost" in r.stderr  # progress line
+    trial = pq.read_table(out).to_pylist()
+    assert len(trial) == 1
+    row = trial[0]
+    assert row["model"] == "myofullbody" and row["seed"] == 3 and row["condition"] == "healthy"
+    assert row["outcome"] in ("stood", "fell", "diverged") and row["particles"] == 4
+    assert "mujoco" in row["versions"] and len(row["config_hash"]) == 16
+    frames = pq.read_table(tmp_path / "trial.frames.parquet")
+    assert frames.num_rows == 51  # 500 Hz over 0.1 s, both ends
+    f0 = frames.slice(0, 1).to_pylist()[0]
+    assert len(f0["qpos"]) == 129 and len(f0["muscle_force"]) == 416 and len(f0["activation"]) == 416
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_same_seed_same_numbers_other_seed_other_start(tmp_path):
+    rows = []
+    for name, seed in (("a", 5), ("b", 5), ("c", 6)):
+        out = tmp_path / f"{name}.parquet"
+        assert main(["simulate", "--quiet", "--seed", str(seed), "--duration", "0.02", "--out", str(out), *FAST]) == 0
+        rows.append(pq.read_table(tmp_path / f"{name}.frames.parquet").column("qpos").to_pylist())
+    assert rows[0] == rows[1]
+    assert rows[0][0] != rows[2][0]
+
+
+def test_interrupt_leaves_no_output(tmp_path):
+    out = tmp_path / "trial.parquet"
+    p = subprocess.Popen([sys.executable, "-m", "hbc", "simulate", "--duration", "30", "--out", str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:  # wait for the first progress line: the trial is running
+        line = p.stderr.read(4)
+        if "sim" in line or p.poll() is not None:
+            break
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "interrupted" in err
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,55 @@
+import mujoco
+import numpy as np
+import pytest
+
+from hbc.config import ControllerConfig
+from hbc.controller import LowLevelController
+from hbc.model import build
+from hbc.posture import PostureKinematics
+
+
+@pytest.fixture(scope="module")
+def welded():
+    return build("myofullbody", weld_root=True)
+
+
+def test_welded_copy_has_no_root_joint(welded):
+    model, profile, _ = welded
+    assert not any(model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
+    assert model.nu == 416
+
+
+def test_desired_force_only_pulls():
+    model, profile, _ = build("myofullbody")
+    c = LowLevelController(model, ControllerConfig(kp=100.0, kd=10.0), model.opt.timestep)
+    n = c.params.size
+    f = c.desired_force(np.zeros(n), np.full(n, 0.1), np.zeros(n))  # too long: pull
+    assert (f < 0).all()
+    f = c.desired_force(np.full(n, 0.1), np.zeros(n), np.zeros(n))  # too short: no push
+    assert (f == 0).all()
+
+
+def test_controller_drives_a_welded_model_toward_a_target_posture(welded):
+    model, profile, _ = welded
+    kin = PostureKinematics(model, profile)
+    ctrl = LowLevelController(model, ControllerConfig(), model.opt.timestep)
+    z0 = profile.q_ref[profile.planned_qpos]
+    target = z0.copy()
+    names = list(profile.planned_joints)
+    target[names.index("knee_angle_r")] += 0.5
+    target[names.index("hip_flexion_r")] += 0.4
+    target[names.index("hip_flexion_l")] -= 0.15
+    lengths = kin.actuator_lengths(kin.target_qpos(target[None]))[0, ctrl.ids]
+    d = mujoco.MjData(model)
+    d.qpos[:] = profile.q_ref
+    mujoco.mj_forward(model, d)
+    for _ in range(1000):
+        mujoco.mj_step1(model, d)
+        d.ctrl[ctrl.ids] = ctrl.control_data(lengths, d)
+        mujoco.mj_step2(model, d)
+    z = d.qpos[profile.planned_qpos]
+    moved = [names.index(n) for n in ("knee_angle_r", "hip_flexion_r", "hip_flexion_l")]
+    start_err = np.abs(target - z0)[moved]
+    end_err = np.abs(target - z)[moved]
+    assert (end_err < 0.5 * start_err).all(), (z[moved], target[moved])
+    assert np.all((d.ctrl[ctrl.ids] >= 0) & (d.ctrl[ctrl.ids] <= 1))

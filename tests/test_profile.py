@@ -1,0 +1,78 @@
+import mujoco
+import numpy as np
+import pytest
+import yaml
+
+from hbc.cost import support_point_positions
+from hbc.errors import HbcError, ProfileError
+from hbc.model import build, place_on_ground
+from hbc.profile import builtin_profiles, load_profile_file
+from hbc.stance import com_offset
+
+
+def test_shipped_profiles():
+    assert {"myofullbody", "ms-human-700"} <= set(builtin_profiles())
+
+
+def test_myofullbody_profile_resolves_everything():
+    model, p, applied = build("myofullbody")
+    assert applied == {}
+    assert model.nu == 416 and p.nz == 12
+    assert model.body(p.head).name == "head"
+    assert {p.body_region[b] for b in p.feet} == {"foot"}
+    assert p.body_region[model.body("humerus_l").id] == "upper_arm"
+    assert p.body_region[model.body("3distph_r").id] == "hand"
+    assert len(p.muscle_ids("gluteus_maximus")) == 6
+    assert model.joint(p.hip_flexion["left"]).name == "hip_flexion_l"
+
+
+def test_ms_human_700_profile(ms_human_path):
+    if ms_human_path is None:
+        pytest.skip("MS-Human-700 not found")
+    model, p, _ = build("ms-human-700", ms_human_path)
+    assert model.nu == 700
+    assert p.body_region[model.body("head_neck").id] == "head"
+    assert model.actuator(int(p.muscle_ids("rectus_femoris", "left")[0])).name == "recfem_l"
+
+
+def test_ms_human_700_needs_a_path(monkeypatch):
+    monkeypatch.delenv("HBC_MS_HUMAN_700", raising=False)
+    with pytest.raises(HbcError, match="--model-path"):
+        build("ms-human-700")
+
+
+def _edited(tmp_path, edit):
+    raw = load_profile_file("myofullbody")
+    edit(raw)
+    path = tmp_path / "custom.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return str(path)
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda r: r["bodies"].update(head="skull"), "no body named 'skull'"),
+    (lambda r: r["planned_joints"].update(wing_flap=0.1), "no joint named 'wing_flap'"),
+    (lambda r: r["muscles"]["soleus"].update(left=["soleus_x"]), "no actuator named 'soleus_x'"),
+    (lambda r: r["support_points"][0].update(site="nowhere"), "no site named 'nowhere'"),
+    (lambda r: r["regions"].update(tail=["femur_r"]), "unknown body region 'tail'"),
+    (lambda r: r["regions"]["head"].append("antenna*"), "matches no body"),
+    (lambda r: r.pop("hip_flexion"), "missing key 'hip_flexion'"),
+])
+def test_a_profile_naming_what_the_model_lacks_fails_at_load(tmp_path, edit, message):
+    with pytest.raises(ProfileError, match=message):
+        build("myofullbody", profile_path=_edited(tmp_path, edit))
+
+
+def test_natural_posture_has_the_com_over_flat_feet():
+    model, p, _ = build("myofullbody")
+    assert com_offset(model, p, p.q_ref) == pytest.approx(0.0, abs=1e-4)
+    assert com_offset(model, p, model.key_qpos[0]) < -0.03  # the keyframe has it behind the feet
+    d = mujoco.MjData(model)
+    heights = []
+    for q in (model.key_qpos[0], p.q_ref):
+        d.qpos[:] = q
+        place_on_ground(model, d, p)
+        mujoco.mj_kinematics(model, d)
+        heights.append(support_point_positions(p, d.xpos[None], d.xmat[None])[0][:, 2])
+    np.testing.assert_allclose(heights[0], heights[1], atol=2e-3)  # leaned, the soles stay flat on the floor
+    assert heights[1].min() < 0.06

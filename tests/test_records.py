@@ -1,0 +1,73 @@
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+from hbc import records
+from hbc.errors import HbcError
+from hbc.trial import Frames
+
+
+def _frames(n=3, nq=4, nm=2):
+    f = Frames()
+    for i in range(n):
+        f.time.append(i * 0.002)
+        f.com.append(np.array([0.0, 0.1 * i, 0.9]))
+        f.com_velocity.append(np.array([0.01, 0.0]))
+        f.support_centroid.append(np.array([0.0, 0.1]))
+        f.com_inside.append(i < 2)
+        f.support_points.append(np.zeros((4, 3)))
+        f.points_in_contact.append(np.array([True, True, False, True]))
+        f.qpos.append(np.arange(nq) + i)
+        f.qvel.append(np.zeros(nq))
+        f.muscle_force.append(np.full(nm, -10.0, np.float32))
+        f.activation.append(np.full(nm, 0.2, np.float32))
+        f.contacts.append([{"body": "calcn_r", "part": "foot", "force": 400.0, "pos": [0.0, 0.1, 0.0]}] * (i + 1))
+        f.plan_cost.append(1.5)
+    return f
+
+
+def test_frames_round_trip_through_parquet(tmp_path):
+    table = records.with_metadata(records.frames_table("m/healthy/1", _frames()), {"muscles": ["a", "b"]})
+    path = tmp_path / "t.frames.parquet"
+    records.write_atomic(table, path)
+    back = records.read_table(path)
+    assert back.schema.equals(records.FRAME_SCHEMA, check_metadata=False)
+    assert records.metadata(back)["muscles"] == ["a", "b"]
+    rows = back.to_pylist()
+    assert [r["com_inside"] for r in rows] == [True, True, False]
+    assert rows[2]["qpos"] == [2.0, 3.0, 4.0, 5.0]
+    assert len(rows[2]["contacts"]) == 3 and rows[2]["contacts"][0]["part"] == "foot"
+    assert rows[1]["com_y"] == pytest.approx(0.1)
+
+
+def test_trial_rows_follow_the_schema(tmp_path):
+    row = {f.name: None for f in records.TRIAL_SCHEMA}
+    row.update(trial_id="x", model="myofullbody", condition="healthy", seed=3, outcome="stood")
+    records.write_atomic(records.trial_table([row]), tmp_path / "t.parquet")
+    back = pq.read_table(tmp_path / "t.parquet")
+    assert back.schema.equals(records.TRIAL_SCHEMA, check_metadata=False)
+    assert back.to_pylist()[0]["seed"] == 3
+
+
+def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pq, "write_table", boom)
+    with pytest.raises(KeyboardInterrupt):
+        records.write_atomic(pa.table({"a": [1]}), tmp_path / "x.parquet")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unreadable_or_missing_file_is_named(tmp_path):
+    bad = tmp_path / "broken.parquet"
+    bad.write_bytes(b"not parquet at all")
+    with pytest.raises(HbcError, match="broken.parquet"):
+        records.read_table(bad)
+    with pytest.raises(HbcError, match="missing.parquet"):
+        records.read_table(tmp_path / "missing.parquet")
+
+
+def test_frames_path():
+    assert records.frames_path("out/trial.parquet").name == "trial.frames.parquet"
