@@ -19,12 +19,12 @@ class ControllerConfig:
 
 @dataclass(frozen=True)
 class PlannerConfig:
-    particles: int = 16  # n
+    particles: int = 12  # n
     iterations: int = 1  # r
-    horizon: float = 0.3  # h, seconds of simulated time per rollout
-    execution: float = 0.05  # t_e, seconds the plan is executed before replanning
+    horizon: float = 0.8  # h, seconds of simulated time per rollout
+    execution: float = 0.1  # t_e, seconds the plan is executed before replanning
     rollout_timestep: float = 0.004  # physics step inside rollouts (coarser than the model's)
-    top_k: int = 4
+    top_k: int = 3
     temperature: float = 0.1  # λ, on costs averaged over the horizon
     sigma_scale: float = 1.0  # multiplies the profile's per-joint sampling spread
     sigma_min: float = 0.1  # spread floor, as a fraction of the initial spread
@@ -48,6 +48,9 @@ class HbcConfig:
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     cost: CostWeights = field(default_factory=CostWeights)
     frame_rate: float = 500.0  # Hz of recorded frames
+    # end a trial this many seconds after a body part other than the feet first touches
+    # the ground (the contact event lies within 0.5 s of it); negative: run to the end
+    stop_after_fall: float = 1.0
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -114,13 +117,15 @@ def config_from_dict(values: dict[str, Any] | None) -> HbcConfig:
     kwargs = {}
     for name, cls in _SECTIONS.items():
         kwargs[name] = _build(cls, values.pop(name, {}) or {}, f"{name}.")
-    if "frame_rate" in values:
-        rate = values.pop("frame_rate")
-        if isinstance(rate, bool) or not isinstance(rate, (int, float)):
-            raise ConfigError(f"bad config value frame_rate={rate!r}: expected a number")
-        kwargs["frame_rate"] = float(rate)
+    for key in ("frame_rate", "stop_after_fall"):
+        if key in values:
+            v = values.pop(key)
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise ConfigError(f"bad config value {key}={v!r}: expected a number")
+            kwargs[key] = float(v)
     if values:
-        raise ConfigError(f"unknown config key {sorted(values)[0]} (known: {', '.join([*_SECTIONS, 'frame_rate'])})")
+        known = [*_SECTIONS, "frame_rate", "stop_after_fall"]
+        raise ConfigError(f"unknown config key {sorted(values)[0]} (known: {', '.join(known)})")
     return HbcConfig(**kwargs).validate()
 
 

@@ -173,6 +173,17 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         frames.contacts.append(contacts)
         frames.plan_cost.append(best_cost)
 
+    feet = set(profile.feet)
+    stop_at = np.inf
+
+    def touched_down() -> bool:
+        for i in range(data.ncon):
+            c = data.contact[i]
+            b1, b2 = model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2]
+            if (b1 == 0) != (b2 == 0) and (b1 + b2) not in feet:
+                return True
+        return False
+
     step = 0
     for step in range(nsteps):
         if step % exec_steps == 0:
@@ -187,6 +198,10 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
             break
         if progress is not None:
             progress(data.time, best_cost)
+        if config.stop_after_fall >= 0 and stop_at == np.inf and step % frame_stride == 0 and touched_down():
+            stop_at = data.time + config.stop_after_fall
+        if data.time >= stop_at:
+            break
     if not diverged:
         mujoco.mj_forward(model, data)
         record()

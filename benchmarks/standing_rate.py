@@ -1,0 +1,66 @@
+"""Standing rate of seeded healthy trials at the default settings.
+
+python benchmarks/standing_rate.py --model myofullbody --trials 20 --duration 5 --jobs 2
+python benchmarks/standing_rate.py --model ms-human-700 --model-path ../shared/models/ms-human-700/mj_fullbody_simple.xml
+
+Each trial runs in its own process with one rollout thread; a summary row per trial is
+appended to --out (CSV) as it finishes.
+"""
+
+import argparse
+import csv
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+
+def one(model, model_path, seed, duration, overrides):
+    from hbc.config import apply_overrides, config_from_dict
+    from hbc.model import Condition, build
+    from hbc.simulate import summarise
+    from hbc.trial import run_trial
+
+    config = config_from_dict(apply_overrides({"planner": {"threads": 1}}, overrides))
+    m, profile, _ = build(model, model_path)
+    result = run_trial(m, profile, config, seed, duration)
+    row = summarise(result, profile.name, Condition(), {}, seed, duration, config)
+    return {k: row[k] for k in ("model", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
+                                "contact_body_part", "wall_time", "config_hash")}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--model", default="myofullbody")
+    ap.add_argument("--model-path")
+    ap.add_argument("--trials", type=int, default=20)
+    ap.add_argument("--first-seed", type=int, default=1)
+    ap.add_argument("--duration", type=float, default=5.0)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count())
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--out", default="results/standing_rate.csv")
+    a = ap.parse_args()
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+    seeds = range(a.first_seed, a.first_seed + a.trials)
+    rows, start = [], time.time()
+    with ProcessPoolExecutor(a.jobs) as ex, open(a.out, "a", newline="") as fh:
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set) for s in seeds]
+        writer = None
+        for f in as_completed(futs):
+            row = f.result()
+            rows.append(row)
+            if writer is None:
+                writer = csv.DictWriter(fh, fieldnames=list(row))
+                if fh.tell() == 0:
+                    writer.writeheader()
+            writer.writerow(row)
+            fh.flush()
+            print(f"[{len(rows)}/{a.trials}, {time.time() - start:.0f} s] seed {row['seed']}: {row['outcome']} "
+                  f"standing {row['standing_time']:.2f} s (wall {row['wall_time']:.0f} s)", flush=True)
+    stood = sum(r["outcome"] == "stood" for r in rows)
+    print(f"{a.model}: {stood}/{len(rows)} stood {a.duration:g} s ({100 * stood / len(rows):.0f} %)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
