@@ -7,6 +7,7 @@ row (actuator_gainprm, actuator_biasprm).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import mujoco
@@ -56,63 +57,89 @@ class MuscleParams:
         """l_range of the paper: actuator length range, used to normalise lengths."""
         return np.maximum(self.lengthrange[:, 1] - self.lengthrange[:, 0], MINVAL)
 
+    @functools.cached_property
+    def gain_curve(self) -> "_Curve":
+        return _Curve.of(self, self.gainprm)
+
+    @functools.cached_property
+    def bias_curve(self) -> "_Curve":
+        return _Curve.of(self, self.biasprm)
+
     def peak_force(self, prm: np.ndarray | None = None) -> np.ndarray:
         prm = self.gainprm if prm is None else prm
         force = prm[:, 2]
         return np.where(force < 0, prm[:, 3] / np.maximum(MINVAL, self.acc0), force)
 
 
-def _normalised_length(params: MuscleParams, prm: np.ndarray, length: np.ndarray):
-    lo, hi = prm[:, 0], prm[:, 1]
-    lr = params.lengthrange
-    l0 = (lr[:, 1] - lr[:, 0]) / np.maximum(MINVAL, hi - lo)
-    return lo + (length - lr[:, 0]) / np.maximum(MINVAL, l0), l0
+@dataclass(frozen=True)
+class _Curve:
+    """Constants of one parameter row (gainprm or biasprm), precomputed for speed."""
+
+    lo: np.ndarray  # normalised length at the bottom of the length range
+    lr0: np.ndarray  # actuator length at the bottom of the range
+    inv_l0: np.ndarray  # 1 / optimal fibre length
+    inv_vmax_l0: np.ndarray
+    lmin: np.ndarray
+    lmax: np.ndarray
+    inv_left: np.ndarray  # 1 / (1 - a), a = (lmin + 1) / 2
+    inv_right: np.ndarray  # 1 / (b - 1), b = (1 + lmax) / 2
+    b: np.ndarray
+    fvmax: np.ndarray
+    inv_y: np.ndarray  # 1 / (fvmax - 1)
+    force: np.ndarray  # peak force
+    fpmax_force: np.ndarray  # fpmax · peak force
+
+    @classmethod
+    def of(cls, params: "MuscleParams", prm: np.ndarray) -> "_Curve":
+        lo, hi = prm[:, 0], prm[:, 1]
+        lr = params.lengthrange
+        l0 = (lr[:, 1] - lr[:, 0]) / np.maximum(MINVAL, hi - lo)
+        a, b = 0.5 * (prm[:, 4] + 1), 0.5 * (1 + prm[:, 5])
+        force = params.peak_force(prm)
+        return cls(lo=lo, lr0=lr[:, 0], inv_l0=1 / np.maximum(MINVAL, l0),
+                   inv_vmax_l0=1 / np.maximum(MINVAL, l0 * prm[:, 6]), lmin=prm[:, 4], lmax=prm[:, 5],
+                   inv_left=1 / np.maximum(MINVAL, 1 - a), inv_right=1 / np.maximum(MINVAL, b - 1), b=b,
+                   fvmax=prm[:, 8], inv_y=1 / np.maximum(MINVAL, prm[:, 8] - 1), force=force,
+                   fpmax_force=prm[:, 7] * force)
+
+    def length(self, length):
+        return self.lo + (length - self.lr0) * self.inv_l0
 
 
-def force_length(L: np.ndarray, lmin: np.ndarray, lmax: np.ndarray) -> np.ndarray:
-    a = 0.5 * (lmin + 1)
-    b = 0.5 * (1 + lmax)
-    x1 = (L - lmin) / np.maximum(MINVAL, a - lmin)
-    x2 = (1 - L) / np.maximum(MINVAL, 1 - a)
-    x3 = (L - 1) / np.maximum(MINVAL, b - 1)
-    x4 = (lmax - L) / np.maximum(MINVAL, lmax - b)
-    out = np.where(
-        L <= a, 0.5 * x1 * x1,
-        np.where(L <= 1, 1 - 0.5 * x2 * x2, np.where(L <= b, 1 - 0.5 * x3 * x3, 0.5 * x4 * x4)),
-    )
+def force_length(L: np.ndarray, lmin, lmax, inv_left=None, inv_right=None) -> np.ndarray:
+    """MuJoCo's piecewise-quadratic force-length curve. Both halves are the same curve of
+    u = distance from the optimum in units of (1 − a) or (b − 1): 1 − u²/2 up to u = 1,
+    then (2 − u)²/2 to zero at lmin or lmax."""
+    if inv_left is None:
+        inv_left = 1 / np.maximum(MINVAL, 1 - 0.5 * (lmin + 1))
+        inv_right = 1 / np.maximum(MINVAL, 0.5 * (1 + lmax) - 1)
+    u = np.where(L < 1, (1 - L) * inv_left, (L - 1) * inv_right)
+    out = np.where(u <= 1, 1 - 0.5 * u * u, 0.5 * np.square(2 - u))
     return np.where((L < lmin) | (L > lmax), 0.0, out)
 
 
-def force_velocity(V: np.ndarray, fvmax: np.ndarray) -> np.ndarray:
+def force_velocity(V: np.ndarray, fvmax: np.ndarray, inv_y=None) -> np.ndarray:
     y = fvmax - 1
-    return np.where(
-        V <= -1, 0.0,
-        np.where(
-            V <= 0, (V + 1) ** 2,
-            np.where(V <= y, fvmax - (y - V) ** 2 / np.maximum(MINVAL, y), fvmax),
-        ),
-    )
+    inv_y = 1 / np.maximum(MINVAL, y) if inv_y is None else inv_y
+    out = np.where(V <= 0, np.square(np.maximum(V + 1, 0.0)), fvmax - np.square(y - V) * inv_y)
+    return np.where(V > y, fvmax, out)
 
 
 def gain(params: MuscleParams, length: np.ndarray, velocity: np.ndarray) -> np.ndarray:
     """Active force per unit activation (negative), like mju_muscleGain."""
-    prm = params.gainprm
-    L, l0 = _normalised_length(params, prm, length)
-    V = velocity / np.maximum(MINVAL, l0 * prm[:, 6])
-    fl = force_length(L, prm[:, 4], prm[:, 5])
-    fv = force_velocity(V, prm[:, 8])
-    return -params.peak_force(prm) * fl * fv
+    c = params.gain_curve
+    fl = force_length(c.length(length), c.lmin, c.lmax, c.inv_left, c.inv_right)
+    fv = force_velocity(velocity * c.inv_vmax_l0, c.fvmax, c.inv_y)
+    return -c.force * fl * fv
 
 
 def bias(params: MuscleParams, length: np.ndarray) -> np.ndarray:
     """Passive force (negative), like mju_muscleBias, from biasprm."""
-    prm = params.biasprm
-    L, _ = _normalised_length(params, prm, length)
-    b = 0.5 * (1 + prm[:, 5])
-    scale = -params.peak_force(prm) * prm[:, 7]
-    x_low = (L - 1) / np.maximum(MINVAL, b - 1)
-    x_high = (L - b) / np.maximum(MINVAL, b - 1)
-    return np.where(L <= 1, 0.0, np.where(L <= b, scale * 0.5 * x_low**2, scale * (0.5 + x_high)))
+    c = params.bias_curve
+    L = c.length(length)
+    x = (L - 1) * c.inv_right
+    passive = np.where(L <= c.b, 0.5 * x * x, 0.5 + (L - c.b) * c.inv_right)
+    return np.where(L <= 1, 0.0, -c.fpmax_force * passive)
 
 
 def _sigmoid(x: np.ndarray) -> np.ndarray:

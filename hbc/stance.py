@@ -63,8 +63,66 @@ def com_offset(model, profile: Profile, q: np.ndarray) -> float:
     return float((d.subtree_com[0, :2] - points[:, :2].mean(axis=0)) @ profile.forward[:2])
 
 
+def _ground_gap(model, data, body: int) -> float:
+    fromto = np.zeros(6)
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body
+             and (model.geom_contype[g] or model.geom_conaffinity[g])]
+    floor = [g for g in range(model.ngeom) if model.geom_bodyid[g] == 0]
+    return min(mujoco.mj_geomDistance(model, data, f, g, 1.0, fromto) for f in floor for g in geoms)
+
+
+def _bisect(f, lo: float, hi: float, what: str) -> float:
+    f_lo, f_hi = f(lo), f(hi)
+    if f_lo * f_hi > 0:
+        raise ProfileError(f"{what}: no solution within [{lo}, {hi}] rad")
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        f_mid = f(mid)
+        if f_mid * f_lo > 0:
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _joint(model, profile: Profile, name: str) -> int:
+    j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, str(name))
+    if j < 0:
+        raise ProfileError(f"profile {profile.name}: the model has no joint named {name!r}")
+    return j
+
+
+def _body(model, profile: Profile, name: str) -> int:
+    b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, str(name))
+    if b < 0:
+        raise ProfileError(f"profile {profile.name}: the model has no body named {name!r}")
+    return b
+
+
+def flatten_feet(model, profile: Profile, feet: list[dict]) -> Profile:
+    """Turn each ankle until its heel and toe bodies are equally far from the floor: a
+    keyframe may stand on its forefoot with the heel up (MS-Human-700's does, by 1.3 cm)."""
+    q = profile.q_ref.copy()
+    d = mujoco.MjData(model)
+    for foot in feet:
+        adr = model.jnt_qposadr[_joint(model, profile, foot["ankle"])]
+        heel, toe = _body(model, profile, foot["heel_body"]), _body(model, profile, foot["toe_body"])
+
+        def tilt(delta):
+            d.qpos[:] = q
+            d.qpos[adr] += delta
+            mujoco.mj_kinematics(model, d)
+            return _ground_gap(model, d, heel) - _ground_gap(model, d, toe)
+
+        if abs(tilt(0.0)) > 1e-4:
+            q[adr] += _bisect(tilt, -0.4, 0.4, f"profile {profile.name}: flattening {foot['ankle']}")
+    return dataclasses.replace(profile, q_ref=q)
+
+
 def balanced(model, profile: Profile) -> Profile:
     posture = profile.raw.get("posture") or {}
+    if posture.get("flat_feet"):
+        profile = flatten_feet(model, profile, posture["flat_feet"])
     if posture.get("lean") != "auto":
         return profile
     names = posture.get("lean_joints")

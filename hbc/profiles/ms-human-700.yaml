@@ -28,6 +28,9 @@ planned_joints:
 posture:
   keyframe: 0
   qpos: {}
+  flat_feet:                    # turn each ankle until heel and toes are equally far from the floor
+    - {ankle: ankle_angle_r, heel_body: calcn_r, toe_body: toes_r}
+    - {ankle: ankle_angle_l, heel_body: calcn_l, toe_body: toes_l}
   lean: auto                    # lean about the ankles until the CoM is over the support centroid
   lean_joints: [ankle_angle_r, ankle_angle_l]
   com_offset: 0.0               # m in front of the centroid
