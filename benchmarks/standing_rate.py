@@ -16,13 +16,13 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 
 def one(model, model_path, seed, duration, overrides):
-    from hbc.config import apply_overrides, config_from_dict
+    from hbc.config import apply_overrides, effective_config
     from hbc.model import Condition, build
     from hbc.simulate import summarise
     from hbc.trial import run_trial
 
-    config = config_from_dict(apply_overrides({"planner": {"threads": 1}}, overrides))
     m, profile, _ = build(model, model_path)
+    config = effective_config(profile.raw.get("settings"), apply_overrides({"planner": {"threads": 1}}, overrides))
     result = run_trial(m, profile, config, seed, duration)
     row = summarise(result, profile.name, Condition(), {}, seed, duration, config)
     return {k: row[k] for k in ("model", "seed", "duration", "outcome", "standing_time", "fall_onset_time",

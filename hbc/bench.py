@@ -9,7 +9,7 @@ import time
 import mujoco
 import numpy as np
 
-from .config import HbcConfig
+from .config import effective_config
 from .cost import BalanceCost
 from .model import build
 from .posture import PostureKinematics
@@ -22,9 +22,10 @@ def _cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def measure(model_name: str, config: HbcConfig, model_path=None, profile_path=None,
+def measure(model_name: str, values: dict | None = None, model_path=None, profile_path=None,
             duration: float = 5.0, seed: int = 0, repeats: int = 3) -> dict:
     model, profile, _ = build(model_name, model_path, None, profile_path)
+    config = effective_config(profile.raw.get("settings"), values)
     kin = PostureKinematics(model, profile)
     data = seeded_start(model, profile, np.random.default_rng(seed), kin)
     cost = BalanceCost(profile, config.cost, 1.0)
@@ -56,8 +57,8 @@ def measure(model_name: str, config: HbcConfig, model_path=None, profile_path=No
     }
 
 
-def run_bench(model_name, config, model_path=None, profile_path=None, duration=5.0, seed=0):
-    r = measure(model_name, config, model_path, profile_path, duration, seed)
+def run_bench(model_name, values=None, model_path=None, profile_path=None, duration=5.0, seed=0):
+    r = measure(model_name, values, model_path, profile_path, duration, seed)
     print(f"model {r['model']}: {r['particles']} particles x {r['rollout_steps']} steps of "
           f"{r['rollout_timestep'] * 1000:.1f} ms, {r['threads']} threads on {r['cpus']} CPUs")
     print(f"raw batched stepping     {r['raw_steps_per_s']:10.0f} steps/s")

@@ -21,14 +21,17 @@ def _config(args):
             raise HbcError(f"cannot read config {args.config}: {e.strerror}") from None
         except yaml.YAMLError as e:
             raise HbcError(f"config {args.config} is not valid YAML: {str(e).splitlines()[0]}") from None
-    return config_from_dict(apply_overrides(values, args.set or []))
+    values = apply_overrides(values, args.set or [])
+    config_from_dict(values)  # fail early on a bad value; the model's profile may add settings
+    return values
 
 
 def _common(p):
     p.add_argument("--model", default="myofullbody", help="model profile: myofullbody (default), ms-human-700")
     p.add_argument("--model-path", help="MJCF file of the model (required for ms-human-700)")
     p.add_argument("--profile", help="a profile YAML of your own, instead of the shipped one")
-    p.add_argument("--config", help="YAML with controller/planner/cost settings (see hbc/config.py)")
+    p.add_argument("--config", help="YAML with controller/planner/cost settings (see hbc/config.py); "
+                   "they override the model profile's settings, which override the defaults")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one setting, e.g. planner.particles=32")
 
 
@@ -52,12 +55,12 @@ def parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
-        config = _config(args)
+        values = _config(args)
         if args.command == "simulate":
             from .model import condition_by_name
             from .simulate import simulate
 
-            row = simulate(args.model, condition_by_name(args.condition), args.seed, args.duration, config,
+            row = simulate(args.model, condition_by_name(args.condition), args.seed, args.duration, values,
                            args.out, args.model_path, args.profile, show_progress=not args.quiet)
             print(f"{row['trial_id']}: {row['outcome']}"
                   + (f", fall onset {row['fall_onset_time']:.3f} s" if row["fall_onset_time"] is not None else "")
@@ -65,7 +68,7 @@ def main(argv=None) -> int:
         elif args.command == "bench":
             from .bench import run_bench
 
-            run_bench(args.model, config, args.model_path, args.profile, args.duration, args.seed)
+            run_bench(args.model, values, args.model_path, args.profile, args.duration, args.seed)
     except HbcError as e:
         print(f"hbc: error: {e}", file=sys.stderr)
         return 2

@@ -150,3 +150,19 @@ def apply_overrides(values: dict[str, Any], overrides: list[str]) -> dict[str, A
                 raise ConfigError(f"bad --set {text!r}: {part} is not a section")
         node[path[-1]] = value
     return out
+
+
+def merged(base: dict[str, Any] | None, over: dict[str, Any] | None) -> dict[str, Any]:
+    """Deep merge: `over`'s values win, section by section."""
+    out = json.loads(json.dumps(base or {}))
+    for key, value in (over or {}).items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merged(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def effective_config(profile_settings: dict[str, Any] | None, values: dict[str, Any] | None) -> HbcConfig:
+    """Defaults, then the model profile's settings, then the user's values."""
+    return config_from_dict(merged(profile_settings, values))

@@ -171,6 +171,15 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
     scalar = [j for j in range(model.njnt) if model.jnt_type[j] in (2, 3) and j not in set(roots.tolist())]
     imitation = np.array([model.jnt_qposadr[j] for j in scalar], dtype=int)
 
+    if raw.get("settings") is not None:
+        from .config import config_from_dict
+        from .errors import ConfigError
+
+        try:
+            config_from_dict(raw["settings"])
+        except ConfigError as e:
+            raise ProfileError(f"profile {where}: settings: {e}") from None
+
     start = raw["start"] or {}
     groups = {}
     for g, sides in (raw["muscles"] or {}).items():

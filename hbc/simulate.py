@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import records
-from .config import HbcConfig
+from .config import HbcConfig, effective_config
 from .errors import HbcError
 from .events import fall_events
 from .model import Condition, build
@@ -55,11 +55,13 @@ def summarise(result, model_name: str, condition: Condition, applied: dict, seed
     }
 
 
-def simulate(model_name: str, condition: Condition, seed: int, duration: float, config: HbcConfig,
+def simulate(model_name: str, condition: Condition, seed: int, duration: float, values: dict | None,
              out: str | Path, model_path=None, profile_path=None, show_progress: bool = True) -> dict:
+    """values: settings as a mapping (config file and --set); the profile's settings fill in."""
     if duration <= 0:
         raise HbcError(f"bad value --duration {duration}: must be > 0")
     model, profile, applied = build(model_name, model_path, condition, profile_path)
+    config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
     result = run_trial(model, profile, config, seed, duration, progress)
     row = summarise(result, profile.name, condition, applied, seed, duration, config)

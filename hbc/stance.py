@@ -63,7 +63,7 @@ def com_offset(model, profile: Profile, q: np.ndarray) -> float:
     return float((d.subtree_com[0, :2] - points[:, :2].mean(axis=0)) @ profile.forward[:2])
 
 
-def _ground_gap(model, data, body: int) -> float:
+def ground_gap(model, data, body: int) -> float:
     fromto = np.zeros(6)
     geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body
              and (model.geom_contype[g] or model.geom_conaffinity[g])]
@@ -112,7 +112,7 @@ def flatten_feet(model, profile: Profile, feet: list[dict]) -> Profile:
             d.qpos[:] = q
             d.qpos[adr] += delta
             mujoco.mj_kinematics(model, d)
-            return _ground_gap(model, d, heel) - _ground_gap(model, d, toe)
+            return ground_gap(model, d, heel) - ground_gap(model, d, toe)
 
         if abs(tilt(0.0)) > 1e-4:
             q[adr] += _bisect(tilt, -0.4, 0.4, f"profile {profile.name}: flattening {foot['ankle']}")

@@ -3,11 +3,10 @@ import numpy as np
 import pytest
 import yaml
 
-from hbc.cost import support_point_positions
 from hbc.errors import HbcError, ProfileError
 from hbc.model import build, place_on_ground
 from hbc.profile import builtin_profiles, load_profile_file
-from hbc.stance import com_offset
+from hbc.stance import ground_gap, com_offset
 
 
 def test_shipped_profiles():
@@ -35,6 +34,17 @@ def test_ms_human_700_profile(ms_human_path):
     assert model.actuator(int(p.muscle_ids("rectus_femoris", "left")[0])).name == "recfem_l"
 
 
+def test_profile_settings_sit_between_defaults_and_the_user(ms_human_path):
+    from hbc.config import effective_config
+
+    if ms_human_path is None:
+        pytest.skip("MS-Human-700 not found")
+    _, p, _ = build("ms-human-700", ms_human_path)
+    assert effective_config(p.raw.get("settings"), {}).planner.rollout_timestep == 0.002
+    user = effective_config(p.raw.get("settings"), {"planner": {"rollout_timestep": 0.003}})
+    assert user.planner.rollout_timestep == 0.003 and user.planner.particles == 12
+
+
 def test_ms_human_700_needs_a_path(monkeypatch):
     monkeypatch.delenv("HBC_MS_HUMAN_700", raising=False)
     with pytest.raises(HbcError, match="--model-path"):
@@ -57,22 +67,34 @@ def _edited(tmp_path, edit):
     (lambda r: r["regions"].update(tail=["femur_r"]), "unknown body region 'tail'"),
     (lambda r: r["regions"]["head"].append("antenna*"), "matches no body"),
     (lambda r: r.pop("hip_flexion"), "missing key 'hip_flexion'"),
+    (lambda r: r.update(settings={"planner": {"horizon": -1}}), "settings: bad config value planner.horizon"),
 ])
 def test_a_profile_naming_what_the_model_lacks_fails_at_load(tmp_path, edit, message):
     with pytest.raises(ProfileError, match=message):
         build("myofullbody", profile_path=_edited(tmp_path, edit))
 
 
-def test_natural_posture_has_the_com_over_flat_feet():
-    model, p, _ = build("myofullbody")
+@pytest.mark.parametrize("name", ["myofullbody", "ms-human-700"])
+def test_natural_posture_has_flat_feet_and_the_com_over_them(name, ms_human_path):
+    if name == "ms-human-700" and ms_human_path is None:
+        pytest.skip("MS-Human-700 not found")
+    model, p, _ = build(name, ms_human_path if name == "ms-human-700" else None)
     assert com_offset(model, p, p.q_ref) == pytest.approx(0.0, abs=1e-4)
-    assert com_offset(model, p, model.key_qpos[0]) < -0.03  # the keyframe has it behind the feet
     d = mujoco.MjData(model)
-    heights = []
-    for q in (model.key_qpos[0], p.q_ref):
-        d.qpos[:] = q
-        place_on_ground(model, d, p)
+    d.qpos[:] = p.q_ref
+    place_on_ground(model, d, p)
+    mujoco.mj_kinematics(model, d)
+    gaps = [ground_gap(model, d, model.body(b).id) for b in ("calcn_r", "toes_r", "calcn_l", "toes_l")]
+    np.testing.assert_allclose(gaps, p.ground_clearance, atol=1e-3)  # heels and toes on the floor
+
+
+def test_keyframes_do_not_stand_as_they_load(ms_human_path):
+    model, p, _ = build("myofullbody")
+    assert com_offset(model, p, model.key_qpos[0]) < -0.03  # CoM behind the centre of the feet
+    if ms_human_path is not None:
+        model, p, _ = build("ms-human-700", ms_human_path)
+        d = mujoco.MjData(model)
+        d.qpos[:] = model.key_qpos[0]
         mujoco.mj_kinematics(model, d)
-        heights.append(support_point_positions(p, d.xpos[None], d.xmat[None])[0][:, 2])
-    np.testing.assert_allclose(heights[0], heights[1], atol=2e-3)  # leaned, the soles stay flat on the floor
-    assert heights[1].min() < 0.06
+        heel, toe = (ground_gap(model, d, model.body(b).id) for b in ("calcn_r", "toes_r"))
+        assert heel - toe > 0.01  # stands on the forefoot, heel up

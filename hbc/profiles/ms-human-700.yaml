@@ -3,6 +3,9 @@ name: ms-human-700
 model:
   path_env: HBC_MS_HUMAN_700    # default path, if --model-path is not given
 forward: [1, 0, 0]              # the body faces +x
+settings:                       # this model's own defaults (a user's --config/--set wins)
+  planner:
+    rollout_timestep: 0.002     # its own timestep: rollouts at 4 ms mispredict and it falls within 1 s
 bodies:
   head: head_neck
   pelvis: pelvis
