@@ -70,12 +70,14 @@ def test_same_seed_same_numbers_other_seed_other_start(tmp_path):
 
 def test_interrupt_leaves_no_output(tmp_path):
     out = tmp_path / "trial.parquet"
+    # a shell that starts jobs in the background ignores SIGINT for them; restore it
     p = subprocess.Popen([sys.executable, "-m", "hbc", "simulate", "--duration", "30", "--out", str(out)],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    seen, deadline = "", time.time() + 120
     while time.time() < deadline:  # wait for the first progress line: the trial is running
-        line = p.stderr.read(4)
-        if "sim" in line or p.poll() is not None:
+        seen += p.stderr.read(1)
+        if "best cost" in seen or p.poll() is not None:
             break
     time.sleep(1.0)
     p.send_signal(signal.SIGINT)
