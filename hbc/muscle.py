@@ -109,20 +109,19 @@ class _Curve:
 def force_length(L: np.ndarray, lmin, lmax, inv_left=None, inv_right=None) -> np.ndarray:
     """MuJoCo's piecewise-quadratic force-length curve. Both halves are the same curve of
     u = distance from the optimum in units of (1 − a) or (b − 1): 1 − u²/2 up to u = 1,
-    then (2 − u)²/2 to zero at lmin or lmax."""
+    then (2 − u)²/2, which reaches zero at u = 2, i.e. at lmin or lmax."""
     if inv_left is None:
         inv_left = 1 / np.maximum(MINVAL, 1 - 0.5 * (lmin + 1))
         inv_right = 1 / np.maximum(MINVAL, 0.5 * (1 + lmax) - 1)
     u = np.where(L < 1, (1 - L) * inv_left, (L - 1) * inv_right)
-    out = np.where(u <= 1, 1 - 0.5 * u * u, 0.5 * np.square(2 - u))
-    return np.where((L < lmin) | (L > lmax), 0.0, out)
+    return np.where(u <= 1, 1 - 0.5 * u * u, 0.5 * np.square(np.maximum(2 - u, 0.0)))
 
 
 def force_velocity(V: np.ndarray, fvmax: np.ndarray, inv_y=None) -> np.ndarray:
     y = fvmax - 1
     inv_y = 1 / np.maximum(MINVAL, y) if inv_y is None else inv_y
-    out = np.where(V <= 0, np.square(np.maximum(V + 1, 0.0)), fvmax - np.square(y - V) * inv_y)
-    return np.where(V > y, fvmax, out)
+    # lengthening side saturates at fvmax once V > y
+    return np.where(V <= 0, np.square(np.maximum(V + 1, 0.0)), fvmax - np.square(y - np.minimum(V, y)) * inv_y)
 
 
 def gain(params: MuscleParams, length: np.ndarray, velocity: np.ndarray) -> np.ndarray:
