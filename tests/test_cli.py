@@ -85,3 +85,22 @@ def test_interrupt_leaves_no_output(tmp_path):
     assert p.returncode == 130, err
     assert "interrupted" in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_fall_is_recorded_and_the_trial_stops_after_it(tmp_path):
+    # a planner that barely plans (one particle, one 4 ms rollout, replanning every 2 s)
+    # holds the standing posture only, and the model falls within a few seconds
+    out = tmp_path / "fall.parquet"
+    args = ["simulate", "--quiet", "--seed", "1", "--duration", "6", "--out", str(out),
+            "--set", "planner.particles=1", "--set", "planner.top_k=1", "--set", "planner.horizon=0.004",
+            "--set", "planner.execution=2.0", "--set", "stop_after_fall=0.6"]
+    assert main(args) == 0
+    row = pq.read_table(out).to_pylist()[0]
+    assert row["outcome"] == "fell"
+    assert 0 < row["fall_onset_time"] < row["contact_time"] < 6
+    assert row["fall_duration"] == pytest.approx(row["contact_time"] - row["fall_onset_time"])
+    assert row["contact_body_part"] not in (None, "foot")
+    assert row["contact_z"] < 0.2
+    frames = pq.read_table(tmp_path / "fall.frames.parquet", columns=["time", "com_inside"])
+    last = frames.column("time").to_pylist()[-1]
+    assert last < 6 and last <= row["contact_time"] + 0.6 + 0.01  # stopped after the fall
