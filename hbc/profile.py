@@ -36,7 +36,7 @@ def load_profile_file(name_or_path: str | Path) -> dict[str, Any]:
     else:
         source = Path(text)
         where = f"profile {text}"
-        if not source.suffix in (".yaml", ".yml"):
+        if source.suffix not in (".yaml", ".yml"):
             raise ProfileError(f"unknown model or profile {text!r} (known: {', '.join(builtin_profiles())}, or a .yaml path)")
         if not source.is_file():
             raise ProfileError(f"{where}: file not found")

@@ -13,8 +13,8 @@ import numpy as np
 from . import support
 from .config import HbcConfig
 from .controller import LowLevelController
-from .cost import BalanceCost, state_from_arrays, support_point_positions
-from .model import Condition, place_on_ground
+from .cost import BalanceCost, support_point_positions
+from .model import place_on_ground
 from .planner import MPPI
 from .posture import PostureKinematics
 from .profile import Profile

@@ -12,7 +12,6 @@ def profile():
 
 
 def _state(profile, **kw):
-    nq = len(profile.q_ref)
     points = np.array([[[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [0.0, 0.1, 0.0], [0.2, 0.1, 0.0],
                         [0.1, 0.0, 0.0], [0.1, 0.1, 0.0]]])
     s = dict(head=np.array([[0.1, 0.05, 1.6]]), pelvis=np.array([[0.1, 0.05, 1.0]]), support_points=points,
