@@ -35,9 +35,11 @@ def measure(model_name: str, values: dict | None = None, model_path=None, profil
     z = np.repeat(profile.q_ref[profile.planned_qpos][None], ro.batch.nsim, axis=0)
     target = kin.actuator_lengths(kin.target_qpos(z))[:, ro.ids]
     n, steps = ro.batch.nsim, ro.steps
+    controls: list = []
+    ro.costs(state, target, controls)  # the controls the reference replays: the same physics
     raw, full = [], []
     for _ in range(repeats):  # interleaved, so drift hits both alike
-        t = time.perf_counter(); ro.raw_step(state, steps); raw.append(time.perf_counter() - t)
+        t = time.perf_counter(); ro.replay(state, controls); raw.append(time.perf_counter() - t)
         t = time.perf_counter(); ro.costs(state, target); full.append(time.perf_counter() - t)
     raw_rate = n * steps / min(raw)
     full_rate = n * steps / min(full)
@@ -61,7 +63,7 @@ def run_bench(model_name, values=None, model_path=None, profile_path=None, durat
     r = measure(model_name, values, model_path, profile_path, duration, seed)
     print(f"model {r['model']}: {r['particles']} particles x {r['rollout_steps']} steps of "
           f"{r['rollout_timestep'] * 1000:.1f} ms, {r['threads']} threads on {r['cpus']} CPUs")
-    print(f"raw batched stepping     {r['raw_steps_per_s']:10.0f} steps/s")
+    print(f"raw batched stepping     {r['raw_steps_per_s']:10.0f} steps/s   (the rollout's controls replayed)")
     print(f"rollouts (ctrl + cost)   {r['rollout_steps_per_s']:10.0f} steps/s   ratio {r['rollout_ratio']:.3f}")
     print(f"healthy trial            {r['trial_sim_s']:.2f} sim s in {r['trial_wall_s']:.1f} s wall, "
           f"{r['trial_cpu_s']:.1f} CPU s -> {r['sim_s_per_cpu_core_s']:.4f} sim s per CPU-core-s "

@@ -42,15 +42,18 @@ class Rollouts:
         self.ids, self.act_adr = self.controller.ids, self.controller.act_adr
         self._bad_before = np.zeros(p.particles, dtype=np.int64)
 
-    def raw_step(self, state: np.ndarray, steps: int) -> None:
-        """Stepping with constant controls, no controller or cost: the speed reference."""
+    def replay(self, state: np.ndarray, controls: list[np.ndarray]) -> None:
+        """Step with recorded controls, no controller or cost: the speed reference, doing
+        the same physics as the rollout that recorded them."""
         self.batch.state[:] = state
         self.batch.forward(stage=VEL)
-        for _ in range(steps):
+        for u in controls:
+            self.ctrl[:, self.ids] = u
             self.batch.step(stage=VEL)
 
-    def costs(self, state: np.ndarray, target_length: np.ndarray) -> np.ndarray:
-        """Mean cost per step over the horizon for each particle's muscle-length target."""
+    def costs(self, state: np.ndarray, target_length: np.ndarray, controls: list | None = None) -> np.ndarray:
+        """Mean cost per step over the horizon for each particle's muscle-length target
+        (`controls`, if given, receives the controls of every step)."""
         b = self.batch
         b.state[:] = state
         b.forward(stage=VEL)
@@ -63,6 +66,8 @@ class Rollouts:
             u = self.controller.control(target_length, self.length[:, self.ids],
                                         self.velocity[:, self.ids], self.act[:, self.act_adr])
             self.ctrl[:, self.ids] = u
+            if controls is not None:
+                controls.append(u)
             try:
                 b.step(stage=VEL)
             except mujoco.batch.SimulationError as e:
