@@ -63,16 +63,23 @@ def seeded_start(model, profile: Profile, rng: np.random.Generator, kin: Posture
     return data
 
 
+def ground_body(model, contact) -> int:
+    """The body a contact presses against the ground (the world body), or -1."""
+    b1, b2 = model.geom_bodyid[contact.geom1], model.geom_bodyid[contact.geom2]
+    if (b1 == 0) == (b2 == 0):
+        return -1
+    return int(b2 if b1 == 0 else b1)
+
+
 def ground_contacts(model, data, profile: Profile) -> list[dict]:
     """Body–ground contacts, summed per body: body id, region, normal force, mean position."""
     per_body: dict[int, list] = {}
     f6 = np.zeros(6)
     for i in range(data.ncon):
         c = data.contact[i]
-        b1, b2 = model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2]
-        if (b1 == 0) == (b2 == 0):
+        body = ground_body(model, c)
+        if body < 0:
             continue
-        body = int(b2 if b1 == 0 else b1)
         mujoco.mj_contactForce(model, data, i, f6)
         entry = per_body.setdefault(body, [0.0, np.zeros(3), 0])
         entry[0] += abs(f6[0])
@@ -177,12 +184,7 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
     stop_at = np.inf
 
     def touched_down() -> bool:
-        for i in range(data.ncon):
-            c = data.contact[i]
-            b1, b2 = model.geom_bodyid[c.geom1], model.geom_bodyid[c.geom2]
-            if (b1 == 0) != (b2 == 0) and (b1 + b2) not in feet:
-                return True
-        return False
+        return any(ground_body(model, data.contact[i]) not in feet | {-1} for i in range(data.ncon))
 
     step = 0
     for step in range(nsteps):
