@@ -11,7 +11,7 @@ import numpy as np
 
 from .errors import HbcError
 from .profile import Profile, load_profile_file, resolve, root_joints
-from .stance import balanced
+from .stance import balanced, ground_gap
 
 
 @dataclass(frozen=True)
@@ -145,12 +145,5 @@ def place_on_ground(model: mujoco.MjModel, data: mujoco.MjData, profile: Profile
     j = [j for j in root_joints(model) if model.jnt_qposadr[j] == adr or model.jnt_type[j] == 0][0]
     if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE:
         sign = float(np.sign(d.xaxis[j][2]))
-    floor = [g for g in range(model.ngeom) if model.geom_bodyid[g] == 0]
-    feet = [g for g in range(model.ngeom) if model.geom_bodyid[g] in profile.feet
-            and (model.geom_contype[g] or model.geom_conaffinity[g])]
-    if not feet:
-        raise HbcError(f"profile {profile.name}: the foot bodies have no collision geoms")
-    mujoco.mj_forward(model, d)
-    fromto = np.zeros(6)
-    gap = min(mujoco.mj_geomDistance(model, d, f, g, 1.0, fromto) for f in floor for g in feet)
+    gap = ground_gap(model, d, profile.feet)
     data.qpos[adr] += sign * (profile.ground_clearance - gap)

@@ -63,10 +63,16 @@ def com_offset(model, profile: Profile, q: np.ndarray) -> float:
     return float((d.subtree_com[0, :2] - points[:, :2].mean(axis=0)) @ profile.forward[:2])
 
 
-def ground_gap(model, data, body: int) -> float:
+def ground_gap(model, data, bodies) -> float:
+    """Smallest distance from the collision geoms of a body (or of several) to the floor,
+    at the positions of `data` (forward kinematics done)."""
+    bodies = {int(bodies)} if np.ndim(bodies) == 0 else {int(b) for b in bodies}
     fromto = np.zeros(6)
-    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == body
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] in bodies
              and (model.geom_contype[g] or model.geom_conaffinity[g])]
+    if not geoms:
+        names = ", ".join(model.body(b).name for b in sorted(bodies))
+        raise ProfileError(f"bodies {names} have no collision geoms to stand on")
     floor = [g for g in range(model.ngeom) if model.geom_bodyid[g] == 0]
     return min(mujoco.mj_geomDistance(model, data, f, g, 1.0, fromto) for f in floor for g in geoms)
 
