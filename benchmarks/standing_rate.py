@@ -35,13 +35,15 @@ def main():
     ap.add_argument("--model-path")
     ap.add_argument("--trials", type=int, default=20)
     ap.add_argument("--first-seed", type=int, default=1)
+    ap.add_argument("--seeds", help="comma-separated seeds instead of --first-seed/--trials")
     ap.add_argument("--duration", type=float, default=5.0)
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--out", default="results/standing_rate.csv")
     a = ap.parse_args()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
-    seeds = range(a.first_seed, a.first_seed + a.trials)
+    seeds = [int(x) for x in a.seeds.split(",")] if a.seeds else range(a.first_seed, a.first_seed + a.trials)
+    a.trials = len(seeds)
     rows, start = [], time.time()
     with ProcessPoolExecutor(a.jobs) as ex, open(a.out, "a", newline="") as fh:
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set) for s in seeds]

@@ -1,4 +1,4 @@
-"""hbc command line: `hbc simulate`, `hbc bench`."""
+"""hbc command line: `hbc simulate`, `hbc bench`, `hbc query`."""
 
 from __future__ import annotations
 
@@ -49,12 +49,26 @@ def parser() -> argparse.ArgumentParser:
     _common(b)
     b.add_argument("--duration", type=float, default=5.0, help="simulated seconds of the trial measured")
     b.add_argument("--seed", type=int, default=0)
+    q = sub.add_parser("query", help="run SQL on the study's views trials, frames, events; print a table")
+    q.add_argument("sql", help='e.g. "SELECT condition, avg(fall_duration) FROM events GROUP BY ALL"')
+    q.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
+    q.add_argument("--csv", action="store_true", help="print CSV instead of a table")
+    q.add_argument("--max-rows", type=int, default=40, help="rows shown in a table (default: 40)")
     return ap
 
 
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
+        if args.command == "query":
+            from .database import query
+
+            result = query(args.sql, args.results)
+            if args.csv:
+                result.pl().write_csv(sys.stdout)
+            else:
+                result.show(max_rows=args.max_rows, max_width=10_000)
+            return 0
         values = _config(args)
         if args.command == "simulate":
             from .model import condition_by_name

@@ -11,6 +11,7 @@ import numpy as np
 
 from .errors import HbcError
 from .profile import Profile, load_profile_file, resolve, root_joints
+from .push import Push
 from .stance import balanced, ground_gap
 
 
@@ -21,9 +22,11 @@ class Condition:
     name: str = "healthy"
     # muscle actuator name (or "group.side" of the profile, e.g. rectus_femoris.left) -> factor
     muscle_force_scale: dict[str, float] = field(default_factory=dict)
+    push: Push | None = None
 
     def to_dict(self):
-        return {"name": self.name, "muscle_force_scale": dict(self.muscle_force_scale)}
+        return {"name": self.name, "muscle_force_scale": dict(self.muscle_force_scale),
+                "push": self.push.to_dict() if self.push else None}
 
 
 BUILTIN_CONDITIONS = {
@@ -53,7 +56,7 @@ def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
     else:
         env = spec.get("path_env")
         hint = f" or set {env}" if env else ""
-        raise HbcError(f"model {name!r} needs its MJCF file: pass --model-path{hint}")
+        raise HbcError(f"model {name!r} needs its MJCF file: pass --model-path (model_path in a study config){hint}")
     if p.is_dir():
         xmls = sorted(p.glob("*.xml"))
         if len(xmls) != 1:
@@ -61,7 +64,8 @@ def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
         p = xmls[0]
     if not p.is_file():
         raise HbcError(f"model file not found: {p}")
-    return p
+    # MuJoCo resolves mesh paths like "../Geometry/x.stl" wrongly under a path that starts with "../"
+    return p.resolve()
 
 
 def _weld_root(spec: mujoco.MjSpec, model: mujoco.MjModel) -> None:

@@ -90,17 +90,30 @@ def with_metadata(table: pa.Table, meta: dict[str, object]) -> pa.Table:
     return table.replace_schema_metadata({**(table.schema.metadata or {}), **encoded})
 
 
-def write_atomic(table: pa.Table, path: str | os.PathLike) -> None:
+def atomic_write(path: str | os.PathLike, write) -> None:
+    """write(tmp_path) to a temporary file beside path, then rename it to path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        pq.write_table(table, tmp, compression="zstd")
+        write(tmp)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def write_atomic(table: pa.Table, path: str | os.PathLike) -> None:
+    atomic_write(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
+
+
+def write_frame_atomic(frame, path: str | os.PathLike) -> None:
+    """A polars DataFrame as .parquet or .csv (by the suffix of path)."""
+    if str(path).endswith(".csv"):
+        atomic_write(path, frame.write_csv)
+    else:
+        atomic_write(path, lambda tmp: frame.write_parquet(tmp, compression="zstd"))
 
 
 def read_table(path: str | os.PathLike) -> pa.Table:
@@ -110,6 +123,16 @@ def read_table(path: str | os.PathLike) -> pa.Table:
         raise HbcError(f"missing Parquet file: {path}") from None
     except (pa.ArrowInvalid, OSError) as e:
         raise HbcError(f"unreadable Parquet file {path}: {str(e).splitlines()[0]}") from None
+
+
+def file_metadata(path: str | os.PathLike) -> dict[str, object]:
+    """The hbc metadata of a Parquet file, without reading its rows."""
+    try:
+        schema = pq.read_schema(path)
+    except (pa.ArrowInvalid, OSError) as e:
+        raise HbcError(f"unreadable Parquet file {path}: {str(e).splitlines()[0]}") from None
+    meta = schema.metadata or {}
+    return {k.decode()[4:]: json.loads(v) for k, v in meta.items() if k.startswith(b"hbc.")}
 
 
 def metadata(table: pa.Table) -> dict[str, object]:

@@ -30,6 +30,15 @@ def nonfoot_contact(frames, feet_parts=("foot",)):
     return force, which
 
 
+def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
+    """What the condition changed in this trial: muscle factors applied, pushes given."""
+    changes = {"muscle_force_scale": applied}
+    if condition.push:
+        changes["push"] = {**condition.push.to_dict(),
+                           "directions_deg": np.degrees(condition.push.directions(seed)).round(3).tolist()}
+    return changes
+
+
 def summarise(result, model_name: str, condition: Condition, applied: dict, seed: int,
               duration: float, config: HbcConfig) -> dict:
     f = result.frames
@@ -40,7 +49,7 @@ def summarise(result, model_name: str, condition: Condition, applied: dict, seed
     return {
         "trial_id": trial_id(model_name, condition.name, seed), "model": model_name,
         "condition": condition.name,
-        "condition_changes": json.dumps({"muscle_force_scale": applied}, sort_keys=True),
+        "condition_changes": json.dumps(condition_changes(condition, applied, seed), sort_keys=True),
         "seed": seed, "duration": duration, "outcome": ev.outcome, "standing_time": ev.standing_time,
         "fall_onset_time": ev.fall_onset_time, "contact_time": ev.contact_time,
         "fall_duration": ev.fall_duration,
@@ -55,6 +64,17 @@ def summarise(result, model_name: str, condition: Condition, applied: dict, seed
     }
 
 
+def frame_metadata(model, profile) -> dict:
+    """What the frames' list columns mean, stored with the file."""
+    return {
+        "muscles": [model.actuator(int(i)).name for i in np.flatnonzero(model.actuator_dyntype == 4)],
+        "qpos_joints": [model.joint(j).name for j in range(model.njnt)],
+        "support_points": [p.name for p in profile.support_points],
+        "forward": [float(x) for x in profile.forward],
+        "timestep": model.opt.timestep,
+    }
+
+
 def simulate(model_name: str, condition: Condition, seed: int, duration: float, values: dict | None,
              out: str | Path, model_path=None, profile_path=None, show_progress: bool = True) -> dict:
     """values: settings as a mapping (config file and --set); the profile's settings fill in."""
@@ -63,15 +83,9 @@ def simulate(model_name: str, condition: Condition, seed: int, duration: float, 
     model, profile, applied = build(model_name, model_path, condition, profile_path)
     config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
-    result = run_trial(model, profile, config, seed, duration, progress)
+    result = run_trial(model, profile, config, seed, duration, progress, push=condition.push)
     row = summarise(result, profile.name, condition, applied, seed, duration, config)
-    meta = {
-        "muscles": [model.actuator(int(i)).name for i in np.flatnonzero(model.actuator_dyntype == 4)],
-        "qpos_joints": [model.joint(j).name for j in range(model.njnt)],
-        "support_points": [p.name for p in profile.support_points],
-        "start_support_points": result.start_support_points.tolist(),
-        "timestep": model.opt.timestep,
-    }
+    meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist()}
     frames = records.with_metadata(records.frames_table(row["trial_id"], result.frames), meta)
     # frames first: a summary file on disk means the whole record is there
     records.write_atomic(frames, records.frames_path(out))

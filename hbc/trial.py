@@ -13,11 +13,13 @@ import numpy as np
 from . import support
 from .config import HbcConfig
 from .controller import LowLevelController
+from .errors import HbcError
 from .cost import BalanceCost, support_point_positions
 from .model import place_on_ground
 from .planner import MPPI
 from .posture import PostureKinematics
 from .profile import Profile
+from .push import Push
 from .rollout import Rollouts
 
 _BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
@@ -113,10 +115,21 @@ class Progress:
         self.stream.flush()
 
 
+def push_body(model: mujoco.MjModel, profile: Profile, name: str) -> int:
+    if name in ("pelvis", "head"):
+        return getattr(profile, name)
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+    if body < 0:
+        raise HbcError(f"push body {name!r}: the model has no such body")
+    return body
+
+
 def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
-              progress: Callable | None = None) -> TrialResult:
+              progress: Callable | None = None, push: Push | None = None) -> TrialResult:
     start_wall = time.perf_counter()
     rng = np.random.default_rng(seed)
+    pushes = push.schedule(seed) if push else []
+    pushed = push_body(model, profile, push.body) if push else -1
     kin = PostureKinematics(model, profile)
     data = seeded_start(model, profile, rng, kin)
     ref = mujoco.MjData(model)
@@ -149,7 +162,10 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
 
     def plan():
         nonlocal mean, sigma, target_length, best_cost
+        applied = data.xfrc_applied.copy()
+        data.xfrc_applied[:] = 0  # a push is a disturbance the planner does not know of
         mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        data.xfrc_applied[:] = applied
 
         def score(z):
             return rollouts.costs(state, kin.actuator_lengths(kin.target_qpos(z))[:, ids])
@@ -188,6 +204,9 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
 
     step = 0
     for step in range(nsteps):
+        if pushes:
+            force = sum((f for t0, t1, f in pushes if t0 <= data.time < t1), np.zeros(3))
+            data.xfrc_applied[pushed, :3] = force
         if step % exec_steps == 0:
             plan()
         mujoco.mj_step1(model, data)

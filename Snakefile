@@ -1,0 +1,31 @@
+# hbc study workflow: seeded HBC trials in shards, events, figures and a DuckDB database.
+# snakemake --cores 2                      the default study (config/config.yaml)
+# snakemake --cores 16 --configfile config/paper.yaml
+
+
+from snakemake.utils import validate
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/trials.smk"
+include: "workflow/rules/events.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/database.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.events.output,
+        rules.com_trajectories.output,
+        rules.balance_region.output,
+        rules.contact_sites.output,
+        rules.rectus_femoris.output,
+        rules.emg.output,
+        rules.database.output,

@@ -1,0 +1,195 @@
+"""Study statistics from the records: body-frame CoM, balance region, muscle activity."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import support
+
+# the profile's body regions against the regions of the clinical fall studies (data/reference)
+CLINICAL_REGION = {
+    "head": "head", "trunk": "torso_shoulder", "pelvis": "hip_pelvis", "upper_arm": "shoulder_upper_arm",
+    "forearm": "elbow_forearm", "hand": "hand_wrist", "thigh": "hip_pelvis", "shank": "knee_shin",
+    "foot": "foot",
+}
+
+
+def body_axes(forward) -> tuple[np.ndarray, np.ndarray]:
+    """Unit anterior and left directions on the ground for a body facing `forward`."""
+    f = np.asarray(forward, float)[:2]
+    f = f / np.linalg.norm(f)
+    return f, np.array([-f[1], f[0]])
+
+
+def start_polygon(support_points_flat) -> np.ndarray:
+    """The initial support polygon (hull of the starting heel and toe positions), (k, 2)."""
+    pts = np.asarray(support_points_flat, float).reshape(-1, 3)[:, :2]
+    return support.convex_hull(pts)
+
+
+def to_body_frame(xy: np.ndarray, origin: np.ndarray, forward) -> np.ndarray:
+    """World ground positions -> (AP, ML) metres from origin, anterior and left positive."""
+    ap, ml = body_axes(forward)
+    d = np.asarray(xy, float) - np.asarray(origin, float)
+    return np.stack([d @ ap, d @ ml], axis=-1)
+
+
+def _smooth(counts: np.ndarray, sigma_bins: float) -> np.ndarray:
+    if sigma_bins <= 0:
+        return counts.astype(float)
+    r = int(np.ceil(3 * sigma_bins))
+    k = np.exp(-0.5 * (np.arange(-r, r + 1) / sigma_bins) ** 2)
+    k /= k.sum()
+    out = np.apply_along_axis(np.convolve, 0, counts.astype(float), k, mode="same")
+    return np.apply_along_axis(np.convolve, 1, out, k, mode="same")
+
+
+def highest_density_region(points: np.ndarray, mass: float = 0.5, bin_size: float = 0.002,
+                           smooth_bins: float = 1.0) -> dict:
+    """The smallest set of grid cells that holds `mass` of the density, cells taken densest
+    first. The density is the histogram smoothed by a Gaussian of `smooth_bins` cells, so
+    that the region's edge follows the distribution rather than the noise of single cells.
+
+    Returns the histogram (counts, edges), the smoothed density, the region's cell mask,
+    the density level at its edge, the share of points inside, and its area, centroid and
+    extent along both axes (in the units of points)."""
+    pts = np.asarray(points, float).reshape(-1, 2)
+    if len(pts) == 0:
+        raise ValueError("no points for a balance region")
+    pad = (int(np.ceil(3 * smooth_bins)) + 1) * bin_size
+    lo = np.floor(pts.min(axis=0) / bin_size) * bin_size - pad
+    hi = np.ceil(pts.max(axis=0) / bin_size) * bin_size + pad + bin_size / 2
+    edges = [np.arange(lo[i], hi[i], bin_size) for i in range(2)]
+    counts, _, _ = np.histogram2d(pts[:, 0], pts[:, 1], bins=edges)
+    density = _smooth(counts, smooth_bins)
+    density /= density.sum()
+    order = np.argsort(density, axis=None)[::-1]
+    cum = np.cumsum(density.ravel()[order])
+    n_cells = int(min(np.searchsorted(cum, mass), len(cum) - 1) + 1)
+    level = density.ravel()[order][n_cells - 1]
+    mask = density >= level
+    centres = [0.5 * (e[:-1] + e[1:]) for e in edges]
+    ii, jj = np.nonzero(mask)
+    w = density[mask]
+    return {
+        "counts": counts, "density": density, "edges": edges, "mask": mask, "level": float(level),
+        "share": float(counts[mask].sum() / counts.sum()),
+        "area": float(mask.sum() * bin_size ** 2),
+        "centroid": np.array([np.sum(centres[0][ii] * w), np.sum(centres[1][jj] * w)]) / w.sum(),
+        "extent": np.array([np.ptp(centres[0][ii]) + bin_size, np.ptp(centres[1][jj]) + bin_size]),
+    }
+
+
+def rms(x: np.ndarray, axis=0) -> np.ndarray:
+    return np.sqrt(np.mean(np.square(np.asarray(x, float)), axis=axis))
+
+
+def share_of_sum(values: dict[str, float]) -> dict[str, float]:
+    total = sum(values.values())
+    return {k: (v / total if total > 0 else np.nan) for k, v in values.items()}
+
+
+def muscle_selection(muscles: list[str], groups: dict, wanted: dict[str, list[tuple[str, str]]]):
+    """Pick muscles out of the frames' lists. wanted: label -> [(group, side), ...].
+    Returns the 1-based list positions for SQL's list_select and, per label, the
+    positions of its muscles within that selection."""
+    index = {m: i for i, m in enumerate(muscles)}
+    names = list(dict.fromkeys(m for pairs in wanted.values() for g, side in pairs for m in groups[g][side]))
+    missing = [m for m in names if m not in index]
+    if missing:
+        raise KeyError(f"muscles not in the recorded frames: {', '.join(missing)}")
+    within = {label: [names.index(m) for g, side in pairs for m in groups[g][side]] for label, pairs in wanted.items()}
+    return [index[m] + 1 for m in names], within
+
+
+def _start_centroids(df) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """trial_id -> (initial support polygon, its centroid) from a start_points column."""
+    out = {}
+    for tid, pts in df.select("trial_id", "start_points").drop_nulls().unique("trial_id").iter_rows():
+        hull = start_polygon(pts)
+        out[tid] = (hull, support.centroid(hull))
+    return out
+
+
+def com_paths(df, forward) -> tuple[list[dict], "object"]:
+    """CoM paths in mm from the initial support centroid (rows of com_paths.sql)."""
+    import polars as pl
+
+    starts = _start_centroids(df)
+    paths, parts = [], []
+    for (tid,), g in df.group_by("trial_id", maintain_order=True):
+        hull, c = starts[tid]
+        com = to_body_frame(g.select("com_x", "com_y").to_numpy(), c, forward) * 1e3
+        row = g.row(0, named=True)
+        label = f"{row['condition']} seed {row['seed']}: {row['outcome']}"
+        if row["outcome"] == "fell" and row["fall_onset_time"] is not None:
+            label += f" (onset {row['fall_onset_time']:.2f} s)"
+        paths.append({"label": label, "time": g["time"].to_numpy(), "com": com,
+                      "polygon": to_body_frame(hull, c, forward) * 1e3})
+        parts.append(pl.DataFrame({"trial_id": tid, "condition": row["condition"], "outcome": row["outcome"],
+                                   "time": g["time"], "com_ap_mm": com[:, 0], "com_ml_mm": com[:, 1]}))
+    data = pl.concat(parts) if parts else pl.DataFrame(schema={"trial_id": pl.String})
+    return paths, data
+
+
+def balance_regions(df, forward, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
+    """Per condition, the highest-density CoM region (mm, AP/ML from each trial's initial
+    support centroid) over all frames of standing trials (rows of standing_com.sql)."""
+    starts = _start_centroids(df)
+    regions, rows = {}, []
+    for (cond,), g in df.group_by("condition", maintain_order=True):
+        rel = []
+        for (tid,), t in g.group_by("trial_id", maintain_order=True):
+            rel.append(to_body_frame(t.select("com_x", "com_y").to_numpy(), starts[tid][1], forward))
+        pts = np.concatenate(rel) * 1e3
+        r = highest_density_region(pts, mass, bin_size * 1e3)
+        regions[cond] = r
+        rows.append({"condition": cond, "trials": g["trial_id"].n_unique(), "frames": len(pts), "mass": mass,
+                     "share_held": r["share"], "area_mm2": r["area"],
+                     "centroid_ap_mm": r["centroid"][0], "centroid_ml_mm": r["centroid"][1],
+                     "extent_ap_mm": r["extent"][0], "extent_ml_mm": r["extent"][1],
+                     "density_level": r["level"], "bin_mm": bin_size * 1e3})
+    return regions, rows
+
+
+def contact_sites(df, forward) -> tuple[dict, list[dict]]:
+    """Counts of body parts at the contact event per condition, and contact positions (mm)."""
+    starts = _start_centroids(df)
+    counts: dict[str, dict[str, int]] = {}
+    positions = []
+    for row in df.iter_rows(named=True):
+        counts.setdefault(row["condition"], {})
+        counts[row["condition"]][row["contact_body_part"]] = counts[row["condition"]].get(row["contact_body_part"], 0) + 1
+        ap, ml = to_body_frame(np.array([row["contact_x"], row["contact_y"]]), starts[row["trial_id"]][1], forward) * 1e3
+        positions.append({"condition": row["condition"], "trial_id": row["trial_id"], "body": row["contact_body"],
+                          "part": row["contact_body_part"], "clinical_region": CLINICAL_REGION.get(row["contact_body_part"]),
+                          "ap": float(ap), "ml": float(ml), "fall_duration": row["fall_duration"]})
+    return counts, positions
+
+
+def per_trial_muscle_means(df, columns: dict[str, list[int]], value: str) -> list[dict]:
+    """Mean of |value| over frames and over the muscles of each column group, per trial.
+    columns: name -> positions into df[value] lists (0-based)."""
+    out = []
+    for (cond, tid), g in df.group_by("condition", "trial_id", maintain_order=True):
+        v = np.abs(np.asarray(g[value].to_list(), float))
+        for name, cols in columns.items():
+            out.append({"condition": cond, "trial_id": tid, "name": name, "mean": float(v[:, cols].mean())})
+    return out
+
+
+def emg_summary(df, columns: dict[str, list[int]]) -> list[dict]:
+    """Per condition and muscle group: RMS activation over standing frames (as % of full
+    activation, comparable to %MVC), averaged over trials and sides, and its share of the sum."""
+    out = []
+    for (cond,), g in df.group_by("condition", maintain_order=True):
+        act = np.asarray(g["activation"].to_list(), float)
+        trial = g["trial_id"].to_numpy()
+        rms_by = {}
+        for name, cols in columns.items():
+            per_trial = [rms(act[trial == t][:, cols], axis=0).mean() for t in np.unique(trial)]
+            rms_by[name] = 100 * float(np.mean(per_trial))
+        shares = share_of_sum(rms_by)
+        out += [{"condition": cond, "muscle": m, "trials": len(np.unique(trial)), "rms_activation_pct": v,
+                 "share_pct": 100 * shares[m]} for m, v in rms_by.items()]
+    return out

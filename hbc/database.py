@@ -1,0 +1,79 @@
+"""The study's records in DuckDB: views `trials`, `frames`, `events` over the Parquet shards."""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+import duckdb
+
+from .errors import HbcError
+
+
+def _source(files) -> str:
+    if isinstance(files, (str, Path)):
+        return "'" + str(files).replace("'", "''") + "'"
+    items = [str(f).replace("'", "''") for f in files]
+    if not items:
+        raise HbcError("no Parquet files to read")
+    return "[" + ", ".join(f"'{f}'" for f in items) + "]"
+
+
+def create_views(con: duckdb.DuckDBPyConnection, trials, frames) -> duckdb.DuckDBPyConnection:
+    sql = resources.files("hbc.sql").joinpath("views.sql").read_text()
+    try:
+        con.execute(sql.replace("{trials}", _source(trials)).replace("{frames}", _source(frames)))
+    except duckdb.Error as e:
+        raise HbcError(f"cannot read the study's Parquet files: {str(e).splitlines()[0]}") from None
+    return con
+
+
+def connect(trials, frames, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
+    """A connection with the views over these files (lists of paths, or globs)."""
+    return create_views(duckdb.connect(database), trials, frames)
+
+
+def connect_results(results: str | Path = "results") -> duckdb.DuckDBPyConnection:
+    """Views over every shard under a results folder (results/trials, results/frames)."""
+    results = Path(results)
+    for kind in ("trials", "frames"):
+        if not any((results / kind).glob("**/*.parquet")):
+            raise HbcError(f"no {kind} shards under {results / kind} (run the workflow first: snakemake --cores 2)")
+    return connect(str(results / "trials" / "**" / "*.parquet"), str(results / "frames" / "**" / "*.parquet"))
+
+
+def run_sql_file(con: duckdb.DuckDBPyConnection, path: str | Path, params: dict | None = None):
+    """A query from workflow/sql/ as a polars DataFrame."""
+    sql = Path(path).read_text()
+    try:
+        return con.sql(sql, params=params or None).pl()
+    except duckdb.Error as e:
+        raise HbcError(f"query {path} failed: {str(e).splitlines()[0]}") from None
+
+
+def query(sql: str, results: str | Path = "results"):
+    con = connect_results(results)
+    try:
+        return con.sql(sql)
+    except duckdb.Error as e:
+        raise HbcError(f"query failed: {str(e).splitlines()[0]}") from None
+
+
+def write_database(path: str | Path, trials, frames) -> None:
+    """A DuckDB file holding the views; their globs are relative to the folder the workflow
+    runs in (the repository root), so new shards show up without rebuilding it."""
+    import os
+
+    from .records import atomic_write
+
+    path = Path(path)
+    rel = Path(os.path.relpath(path.parent))
+
+    def write(tmp):
+        os.unlink(tmp)  # duckdb creates its own file
+        con = duckdb.connect(tmp)
+        create_views(con, str(rel / "trials" / "**" / "*.parquet"), str(rel / "frames" / "**" / "*.parquet"))
+        con.close()
+
+    connect(trials, frames).close()  # the given shards must be readable
+    atomic_write(path, write)

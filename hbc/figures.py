@@ -1,0 +1,171 @@
+"""The study's figures (matplotlib, no screen needed). Each is written as PNG and PDF."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .records import atomic_write  # noqa: E402
+
+CONDITION_COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
+
+
+def save(fig, *paths: str | Path) -> None:
+    for path in paths:
+        fmt = Path(path).suffix.lstrip(".")
+        atomic_write(path, lambda tmp, fmt=fmt: fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight"))
+    plt.close(fig)
+
+
+def _polygon(ax, hull_mm, **kw):
+    if len(hull_mm) >= 2:
+        closed = np.vstack([hull_mm, hull_mm[:1]])
+        ax.plot(closed[:, 1], closed[:, 0], **kw)
+
+
+def _body_axes(ax):
+    ax.set_xlabel("mediolateral (mm, left +)")
+    ax.set_ylabel("anteroposterior (mm, anterior +)")
+    ax.set_aspect("equal", adjustable="datalim")
+
+
+def com_trajectories(paths: list[dict]):
+    """paths: dicts with label, time (n,), com (n, 2) in mm body frame, polygon (k, 2) mm."""
+    if not paths:
+        fig, ax = plt.subplots(figsize=(4, 3))
+        ax.text(0.5, 0.5, "no trials", ha="center", va="center")
+        ax.axis("off")
+        return fig
+    fig, axes = plt.subplots(1, len(paths), figsize=(3.4 * len(paths), 4), squeeze=False)
+    for ax, p in zip(axes[0], paths):
+        _polygon(ax, p["polygon"], color="k", lw=1, label="initial support polygon")
+        sc = ax.scatter(p["com"][:, 1], p["com"][:, 0], c=p["time"], s=2, cmap="viridis")
+        ax.set_title(p["label"], fontsize=9)
+        _body_axes(ax)
+    fig.colorbar(sc, ax=axes[0].tolist(), label="time (s)", shrink=0.8)
+    axes[0][0].legend(loc="lower left", fontsize=7)
+    return fig
+
+
+def balance_regions(regions: dict[str, dict], reference: str, mass: float):
+    """regions: condition -> highest_density_region() of CoM in mm (AP, ML)."""
+    names = list(regions)
+    fig, axes = plt.subplots(1, max(1, len(names)), figsize=(4.2 * max(1, len(names)), 4.2), squeeze=False)
+    ref = regions.get(reference)
+    for ax, name in zip(axes[0], names):
+        r = regions[name]
+        ap, ml = r["edges"]
+        density = r["density"]
+        ax.pcolormesh(ml, ap, np.where(density > 1e-6 * density.max(), density, np.nan), cmap="Blues",
+                      shading="flat")
+        _contour(ax, r, color="k", ls="-", label=f"{name}: {mass:.0%} region")
+        if ref is not None and name != reference:
+            _contour(ax, ref, color="red", ls="--", label=f"{reference}: {mass:.0%} region")
+        ax.set_title(f"{name}: area {r['area'] * 1e-2:.2f} cm²", fontsize=9)
+        _body_axes(ax)
+        ax.legend(loc="lower left", fontsize=7)
+    return fig
+
+
+def _contour(ax, region, **kw):
+    ap, ml = region["edges"]
+    cap, cml = 0.5 * (ap[:-1] + ap[1:]), 0.5 * (ml[:-1] + ml[1:])
+    label = kw.pop("label")
+    ax.contour(cml, cap, region["mask"].astype(float), levels=[0.5], colors=kw["color"], linestyles=kw["ls"])
+    ax.plot([], [], color=kw["color"], ls=kw["ls"], label=label)
+
+
+def contact_sites(parts: dict[str, dict[str, int]], positions: list[dict], clinical: list[dict], regions: list[str]):
+    """parts: condition -> region -> count; positions: dicts with condition, part, ap, ml (mm)."""
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    x = np.arange(len(regions))
+    width = 0.8 / max(1, len(parts))
+    for i, (cond, counts) in enumerate(parts.items()):
+        total = max(1, sum(counts.values()))
+        axes[0].bar(x + i * width, [counts.get(r, 0) / total for r in regions], width,
+                    color=CONDITION_COLOURS[i % 6], label=f"{cond} (n={sum(counts.values())})")
+    axes[0].set_xticks(x + width * (len(parts) - 1) / 2, regions, rotation=45, ha="right")
+    axes[0].set_ylabel("share of simulated falls")
+    axes[0].set_title("simulated: body part at the contact event", fontsize=9)
+    axes[0].legend(fontsize=7)
+    for i, part in enumerate(regions):
+        pts = [p for p in positions if p["part"] == part]
+        if pts:
+            axes[1].scatter([p["ml"] for p in pts], [p["ap"] for p in pts], s=14, label=part,
+                            color=plt.cm.tab10(i % 10))
+    axes[1].axhline(0, color="0.8", lw=0.5)
+    axes[1].axvline(0, color="0.8", lw=0.5)
+    axes[1].set_title("contact positions from the initial support centroid", fontsize=9)
+    _body_axes(axes[1])
+    if positions:
+        axes[1].legend(fontsize=7)
+    else:
+        axes[1].text(0.5, 0.5, "no falls", ha="center", va="center", transform=axes[1].transAxes)
+    labels = [f"{c['body_region']}\n({c['source'].split(',')[0]})" for c in clinical]
+    axes[2].barh(np.arange(len(clinical)), [c["value"] for c in clinical], color="0.5")
+    axes[2].set_yticks(np.arange(len(clinical)), labels, fontsize=7)
+    axes[2].invert_yaxis()
+    axes[2].set_xlabel("probability of impact")
+    axes[2].set_title("clinical: impact sites in real falls (Komisar 2022)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def muscle_forces(table: list[dict], muscle: str):
+    """table rows: condition, side, trial_id, mean_force (N). Box plots per side and condition."""
+    conds = list(dict.fromkeys(r["condition"] for r in table))
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for j, side in enumerate(("left", "right")):
+        for i, c in enumerate(conds):
+            vals = [r["mean_force"] for r in table if r["condition"] == c and r["side"] == side]
+            pos = j * (len(conds) + 1) + i
+            if vals:
+                ax.boxplot([vals], positions=[pos], widths=0.7, patch_artist=True,
+                           boxprops={"facecolor": CONDITION_COLOURS[i % 6], "alpha": 0.6})
+                ax.scatter(np.full(len(vals), pos), vals, s=8, color="k", zorder=3)
+    ax.set_xticks([j * (len(conds) + 1) + (len(conds) - 1) / 2 for j in range(2)], ["left", "right"])
+    for i, c in enumerate(conds):
+        ax.plot([], [], color=CONDITION_COLOURS[i % 6], lw=6, alpha=0.6, label=c)
+    ax.legend(fontsize=8)
+    ax.set_ylabel(f"{muscle.replace('_', ' ')} force during standing (N)")
+    ax.set_xlim(-1, 2 * (len(conds) + 1) - 1)
+    return fig
+
+
+def emg(simulated: list[dict], reference: list[dict], muscles: list[str]):
+    """simulated rows: condition, muscle, rms_activation_pct, share_pct; reference: published rows."""
+    conds = list(dict.fromkeys(r["condition"] for r in simulated))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    x = np.arange(len(muscles))
+    width = 0.8 / max(1, len(conds) + 1)
+    for i, c in enumerate(conds):
+        vals = {r["muscle"]: r for r in simulated if r["condition"] == c}
+        axes[0].bar(x + i * width, [vals[m]["rms_activation_pct"] if m in vals else np.nan for m in muscles],
+                    width, color=CONDITION_COLOURS[i % 6], label=f"simulated, {c}")
+        axes[1].bar(x + i * width, [vals[m]["share_pct"] if m in vals else np.nan for m in muscles],
+                    width, color=CONDITION_COLOURS[i % 6], label=f"simulated, {c}")
+    markers = {"activation_upper_bound": ("v", "quiet standing, upper bound"),
+               "activation": ("^", "at a limit of balance")}
+    for q, (mk, label) in markers.items():
+        rows = [r for r in reference if r["quantity"] == q and r["muscle"] in muscles]
+        if rows:
+            axes[0].scatter([muscles.index(r["muscle"]) + len(conds) * width for r in rows],
+                            [r["value"] for r in rows], marker=mk, color="k", zorder=3,
+                            label=f"published: {label}")
+    shares = [r for r in reference if r["quantity"] == "share_of_summed_emg" and r["muscle"] in muscles]
+    if shares:
+        axes[1].bar([muscles.index(r["muscle"]) + len(conds) * width for r in shares], [r["value"] for r in shares],
+                    width, color="0.6", yerr=[r["sd"] or 0 for r in shares], label="published (Donath 2015)")
+    for ax, ylabel in zip(axes, ("RMS activation (% of maximum; %MVC)", "share of summed activity (%)")):
+        ax.set_xticks(x + width * len(conds) / 2, [m.replace("_", "\n") for m in muscles], fontsize=8)
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+    axes[0].set_title("simulated activation against published quiet-standing EMG", fontsize=9)
+    axes[1].set_title("distribution of activity over the lower-leg muscles", fontsize=9)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,59 @@
+import numpy as np
+import pytest
+
+from hbc.config import effective_config
+from hbc.errors import ConfigError, HbcError
+from hbc.model import Condition, build
+from hbc.push import Push
+from hbc.simulate import condition_changes
+from hbc.trial import run_trial
+
+FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}}
+
+
+def test_schedule_is_reproducible_and_seeded():
+    p = Push((1.0, 2.0, 3.0), 100.0, 0.2)
+    a, b = p.schedule(7), p.schedule(7)
+    assert [(t0, t1) for t0, t1, _ in a] == [(1.0, 1.2), (2.0, 2.2), (3.0, 3.2)]
+    for (_, _, fa), (_, _, fb) in zip(a, b):
+        np.testing.assert_array_equal(fa, fb)
+        assert fa[2] == 0 and np.linalg.norm(fa) == pytest.approx(100.0)
+    assert not np.allclose(p.directions(7), p.directions(8))
+
+
+def test_spec_errors_name_the_key():
+    with pytest.raises(ConfigError, match="conditions.x.push"):
+        Push.from_spec("conditions.x.push", {"times": [1], "force": -5, "duration": 0.1})
+    with pytest.raises(ConfigError, match="conditions.x.push.strength"):
+        Push.from_spec("conditions.x.push", {"times": [1], "force": 5, "duration": 0.1, "strength": 2})
+
+
+def test_directions_are_recorded_with_the_trial():
+    c = Condition("pushed", {}, Push((0.5,), 80.0, 0.1, "pelvis"))
+    changes = condition_changes(c, {}, seed=3)
+    assert changes["push"]["force"] == 80.0
+    assert changes["push"]["directions_deg"] == pytest.approx(list(np.degrees(c.push.directions(3))), abs=1e-3)
+
+
+@pytest.fixture(scope="module")
+def myofullbody():
+    return build("myofullbody")
+
+
+def test_a_push_moves_the_body_it_is_applied_to(myofullbody):
+    model, profile, _ = myofullbody
+    config = effective_config(None, FAST)
+    push = Push((0.02,), 400.0, 0.04, "pelvis")
+    quiet = run_trial(model, profile, config, 5, 0.08)
+    pushed = run_trial(model, profile, config, 5, 0.08, push=push)
+    np.testing.assert_array_equal(quiet.frames.qpos[5], pushed.frames.qpos[5])  # same until the push
+    dv = np.array(pushed.frames.com_velocity[-1]) - np.array(quiet.frames.com_velocity[-1])
+    direction = push.schedule(5)[0][2][:2] / 400.0
+    assert dv @ direction > 0.05  # m/s along the push (impulse 16 N·s on ~70 kg: ~0.2 m/s)
+    assert abs(direction[0] * dv[1] - direction[1] * dv[0]) < 0.5 * (dv @ direction)
+
+
+def test_unknown_push_body(myofullbody):
+    model, profile, _ = myofullbody
+    with pytest.raises(HbcError, match="push body 'tail'"):
+        run_trial(model, profile, effective_config(None, FAST), 1, 0.01, push=Push((0.0,), 1.0, 0.1, "tail"))

@@ -1,0 +1,86 @@
+import numpy as np
+import pytest
+
+from hbc import analysis
+from hbc.errors import ConfigError
+from hbc.study import condition_from_spec, shard_count, shard_indices, shard_plan, trial_seed
+
+
+def test_seed_depends_on_condition_and_index_not_on_shards():
+    study = {"base_seed": 5, "trials_per_shard": 3, "conditions": {"healthy": {"trials": 7}, "injured": {"trials": 2}}}
+    by_layout = {}
+    for per in (1, 3, 4):
+        plan = shard_plan({**study, "trials_per_shard": per})
+        by_layout[per] = {(s["condition"], i): seed for s in plan for i, seed in zip(s["indices"], s["seeds"])}
+    assert by_layout[1] == by_layout[3] == by_layout[4]
+    assert len(by_layout[1]) == 9
+    assert trial_seed(5, "healthy", 0) != trial_seed(5, "injured", 0) != trial_seed(6, "injured", 0)
+    assert len(set(by_layout[1].values())) == 9
+
+
+def test_shared_seed_key_pairs_conditions():
+    plan = shard_plan({"base_seed": 1, "trials_per_shard": 2, "conditions": {
+        "exo_off": {"trials": 2, "seed_key": "push"}, "exo_on": {"trials": 2, "seed_key": "push"}}})
+    assert plan[0]["seeds"] == plan[1]["seeds"]
+
+
+def test_adding_trials_keeps_full_shards():
+    assert shard_count(8, 4) == 2 and shard_count(9, 4) == 3
+    assert shard_indices(9, 4, 2) == [8]
+    assert shard_indices(12, 4, 1) == shard_indices(8, 4, 1) == [4, 5, 6, 7]
+
+
+def test_condition_spec():
+    c = condition_from_spec("injured", {"muscle_force_scale": {"rectus_femoris.left": 0.3}})
+    assert c.name == "injured" and c.muscle_force_scale == {"rectus_femoris.left": 0.3}
+    with pytest.raises(ConfigError, match="muscle_force_scale"):
+        condition_from_spec("x", {"muscle_force_scale": [1]})
+
+
+def test_body_frame_of_a_model_facing_minus_y():
+    # MyoFullBody faces -y: a point 1 m further along -y is 1 m anterior; +x is its left
+    out = analysis.to_body_frame(np.array([[0.2, -1.0], [1.2, 0.0]]), np.array([0.2, 0.0]), [0, -1, 0])
+    np.testing.assert_allclose(out, [[1.0, 0.0], [0.0, 1.0]], atol=1e-12)
+
+
+def test_highest_density_region_of_a_gaussian():
+    # the 50 % region of an isotropic 2-D Gaussian is a disc of area 2π ln2 σ²
+    rng = np.random.default_rng(0)
+    sigma = 10.0
+    pts = rng.normal([3.0, -2.0], sigma, (400_000, 2))
+    r = analysis.highest_density_region(pts, mass=0.5, bin_size=0.5)
+    assert r["area"] == pytest.approx(2 * np.pi * np.log(2) * sigma**2, rel=0.05)
+    np.testing.assert_allclose(r["centroid"], [3.0, -2.0], atol=0.3)
+    assert r["share"] == pytest.approx(0.5, abs=0.01)
+    radius = sigma * np.sqrt(2 * np.log(2))
+    np.testing.assert_allclose(r["extent"], 2 * radius, rtol=0.05)
+
+
+def test_highest_density_region_of_two_clusters_leaves_the_gap_out():
+    rng = np.random.default_rng(1)
+    pts = np.concatenate([rng.normal([0, 0], 1, (5000, 2)), rng.normal([50, 0], 1, (5000, 2))])
+    r = analysis.highest_density_region(pts, mass=0.5, bin_size=0.5)
+    assert r["area"] < 30  # two small discs, not the 50 mm between them
+    assert r["extent"][0] > 45
+
+
+def test_muscle_selection_positions():
+    groups = {"rf": {"left": ["a_l"], "right": ["a_r"]}, "sol": {"left": ["s_l"], "right": ["s_r"]}}
+    cols, within = analysis.muscle_selection(["x", "a_r", "s_l", "a_l", "s_r"], groups,
+                                             {"left": [("rf", "left")], "both": [("sol", "left"), ("sol", "right")]})
+    assert cols == [4, 3, 5]  # 1-based: a_l, s_l, s_r
+    assert within == {"left": [0], "both": [1, 2]}
+    with pytest.raises(KeyError, match="a_l"):
+        analysis.muscle_selection(["a_r"], groups, {"left": [("rf", "left")]})
+
+
+def test_emg_summary_rms_and_share():
+    import polars as pl
+
+    act = [[0.1, 0.3, 0.0]] * 4 + [[0.1, -0.3, 0.0]] * 4  # rms 0.1, 0.3 and 0 (sign does not matter)
+    df = pl.DataFrame({"condition": ["h"] * 8, "trial_id": ["t1"] * 4 + ["t2"] * 4, "activation": act})
+    rows = {r["muscle"]: r for r in analysis.emg_summary(df, {"ta": [0], "sol": [1, 2]})}
+    assert rows["ta"]["rms_activation_pct"] == pytest.approx(10.0)
+    assert rows["sol"]["rms_activation_pct"] == pytest.approx(15.0)  # mean over sides of 30 and 0
+    assert rows["ta"]["share_pct"] == pytest.approx(40.0)
+    assert rows["ta"]["trials"] == 2

@@ -1,0 +1,82 @@
+import json
+
+from snakemake.utils import min_version
+
+from hbc.config import effective_config, merged
+from hbc.errors import HbcError
+from hbc.model import model_xml_path
+from hbc.profile import load_profile_file
+from snakemake.exceptions import WorkflowError
+from hbc.study import condition_from_spec, shard_plan
+
+min_version("9.0")
+
+
+SHARDS = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
+CONDITIONS = list(config["conditions"])
+ANALYSIS = config["analysis"]
+
+
+def condition_settings(condition):
+    """The study's settings, then the condition's own (the model profile's apply first)."""
+    return merged(
+        config.get("settings"), config["conditions"][condition].get("settings")
+    )
+
+
+def check_study():
+    """Fail before any job starts: unknown model or profile, bad settings."""
+    try:
+        raw = load_profile_file(config["model"])
+        model_xml_path(raw, config.get("model_path"))
+        groups = raw["muscles"]
+        for name, spec in config["conditions"].items():
+            effective_config(None, condition_settings(name))
+            condition_from_spec(name, spec)
+            for key in spec.get("muscle_force_scale", {}):
+                group, _, side = key.partition(".")
+                if side and (group not in groups or side not in ("left", "right")):
+                    raise HbcError(
+                        f"conditions.{name}.muscle_force_scale: the profile has no muscle group {key!r}"
+                    )
+    except HbcError as e:
+        raise WorkflowError(f"hbc: error: {e}") from None
+
+
+check_study()
+
+
+def shard_files(kind, conditions=None):
+    return [
+        f"results/{kind}/condition={c}/shard-{k}.parquet"
+        for c, k in SHARDS
+        if conditions is None or c in conditions
+    ]
+
+
+def shard_seeds(wildcards):
+    return SHARDS[(wildcards.condition, int(wildcards.shard))]["seeds"]
+
+
+# mappings reach rules as sorted JSON: Snakemake compares params as text, and reordered
+# keys in a config file must not rerun anything
+
+
+def shard_settings(wildcards):
+    return json.dumps(condition_settings(wildcards.condition), sort_keys=True)
+
+
+def condition_changes(wildcards):
+    """What the condition changes in the model and the trial (muscles, pushes)."""
+    spec = config["conditions"][wildcards.condition]
+    changes = {k: spec[k] for k in ("muscle_force_scale", "push") if k in spec}
+    return json.dumps(changes, sort_keys=True)
+
+
+def study_records(wildcards):
+    return {"trials": shard_files("trials"), "frames": shard_files("frames")}
+
+
+wildcard_constraints:
+    condition="[A-Za-z0-9_-]+",
+    shard=r"\d+",

@@ -1,0 +1,18 @@
+rule simulate_shard:
+    output:
+        trials="results/trials/condition={condition}/shard-{shard}.parquet",
+        frames="results/frames/condition={condition}/shard-{shard}.parquet",
+    log:
+        "results/logs/simulate_shard/{condition}/shard-{shard}.log",
+    conda:
+        "../../envs/hbc.yaml"
+    threads: config.get("threads_per_trial", 1)
+    params:
+        model=config["model"],
+        model_path=config.get("model_path"),
+        duration=config["duration"],
+        seeds=shard_seeds,
+        condition=condition_changes,
+        settings=shard_settings,
+    script:
+        "../scripts/simulate_shard.py"

@@ -1,0 +1,87 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: hbc study configuration (config/config.yaml)
+type: object
+additionalProperties: false
+required: [model, base_seed, duration, trials_per_shard, conditions]
+properties:
+  model:
+    type: string
+    description: shipped profile name or a profile YAML path
+  model_path:
+    type: [string, "null"]
+    default: null
+  base_seed:
+    type: integer
+    minimum: 0
+  duration:
+    type: number
+    exclusiveMinimum: 0
+  trials_per_shard:
+    type: integer
+    minimum: 1
+  threads_per_trial:
+    type: integer
+    minimum: 1
+    default: 1
+  settings:
+    type: object
+    default: {}
+    description: controller/planner/cost settings (hbc/config.py), checked again by hbc
+  conditions:
+    type: object
+    minProperties: 1
+    propertyNames:
+      pattern: "^[A-Za-z0-9_-]+$"
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [trials]
+      properties:
+        trials:
+          type: integer
+          minimum: 0
+        seed_key:
+          type: string
+          description: trials of conditions with the same key share seeds (default the name)
+        muscle_force_scale:
+          type: object
+          additionalProperties:
+            type: number
+            minimum: 0
+        push:
+          type: object
+          description: seeded horizontal pushes (hbc/push.py)
+          additionalProperties: false
+          required: [times, force, duration]
+          properties:
+            times:
+              type: array
+              minItems: 1
+              items: {type: number, minimum: 0}
+            force: {type: number, minimum: 0}
+            duration: {type: number, exclusiveMinimum: 0}
+            body: {type: string}
+        settings:
+          type: object
+  analysis:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      settle_time:
+        type: number
+        minimum: 0
+        default: 0.5
+      balance_region_mass:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+      balance_region_bin:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.002
+      com_examples:
+        type: integer
+        minimum: 0
+        default: 3

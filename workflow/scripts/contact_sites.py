@@ -1,0 +1,15 @@
+"""Body parts and positions at the contact event of falls, beside clinical impact sites."""
+
+import polars as pl
+
+from hbc import analysis, database, figures
+from hbc.profile import REGIONS
+from hbc.records import file_metadata, write_frame_atomic
+
+i, o = snakemake.input, snakemake.output  # noqa: F821
+forward = file_metadata(i.frames[0])["forward"]
+con = database.connect(i.trials, i.frames)
+counts, positions = analysis.contact_sites(database.run_sql_file(con, i.sql), forward)
+clinical = pl.read_csv(i.clinical).filter(pl.col("quantity") == "probability_of_impact").to_dicts()
+write_frame_atomic(pl.DataFrame(positions, schema_overrides={"fall_duration": pl.Float64}), o.data)
+figures.save(figures.contact_sites(counts, positions, clinical, [r for r in REGIONS if r != "foot"]), o.png, o.pdf)

@@ -1,0 +1,18 @@
+"""Simulated activation of the lower-leg EMG muscles during standing against published EMG."""
+
+import polars as pl
+
+from hbc import analysis, database, figures
+from hbc.profile import load_profile_file
+from hbc.records import file_metadata, write_frame_atomic
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+profile = load_profile_file(p.model)
+muscles = file_metadata(i.frames[0])["muscles"]
+wanted = {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]}
+cols, within = analysis.muscle_selection(muscles, profile["muscles"], wanted)
+con = database.connect(i.trials, i.frames)
+summary = analysis.emg_summary(database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle}), within)
+reference = pl.read_csv(i.reference).to_dicts()
+write_frame_atomic(pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}), o.data)
+figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), o.png, o.pdf)
