@@ -1,6 +1,6 @@
 # hbc study workflow: seeded HBC trials in shards, events, figures and a DuckDB database.
 # snakemake --cores 2                      the default study (config/config.yaml)
-# snakemake --cores 16 --configfile config/paper.yaml
+# snakemake --cores 16 --replace-workflow-config --configfile config/paper.yaml
 
 
 from snakemake.utils import validate
@@ -19,6 +19,11 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/database.smk"
 
 
+if config.get("exoskeleton"):
+
+    include: "workflow/rules/exo.smk"
+
+
 rule all:
     default_target: True
     input:
@@ -29,3 +34,4 @@ rule all:
         rules.rectus_femoris.output,
         rules.emg.output,
         rules.database.output,
+        exo_outputs(),

@@ -7,7 +7,7 @@ model: myofullbody          # a shipped profile (myofullbody, ms-human-700) or a
 model_path: null            # the model's MJCF file; required for ms-human-700
 base_seed: 2026             # a trial's seed = hash(base_seed, condition's seed key, trial index)
 duration: 5.0               # simulated seconds per trial
-trials_per_shard: 4         # trials per job and per Parquet shard
+trials_per_shard: 2         # trials per job and per Parquet shard
 threads_per_trial: 1        # rollout threads of one trial job
 
 # controller/planner/cost settings for every condition (hbc/config.py lists them);
@@ -16,13 +16,45 @@ settings: {}
 
 conditions:
   healthy:
-    trials: 8
+    trials: 6
   injured:
-    trials: 8
+    trials: 6
     # left rectus femoris at 30 % of its force capacity: the paper restricts its
     # force-generating capacity (after Unuvar et al. 2023) without giving the factor;
     # 0.3 is a marked loss of function that still leaves the knee extensors working
     muscle_force_scale: {rectus_femoris.left: 0.3}
+  pushed:
+    # healthy, pushed at the pelvis three times in seeded horizontal directions, so that
+    # a small study has falls for the contact-site figure (measured on MyoFullBody:
+    # 80 N for 0.2 s left 2 of 2 standing, 150 N felled 2 of 2)
+    trials: 4
+    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+  # the push test: the same seeds and pushes without and with the hip exoskeleton
+  exo_off:
+    trials: 4
+    seed_key: push_test
+    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+  exo_on:
+    trials: 4
+    seed_key: push_test
+    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+    exo: optimised            # the device below with the gains Bayesian optimisation found
+
+# The hip exoskeleton (torque motors at both hip-flexion joints, hbc/exo.py), the search
+# box of its gains and their tuning: objective = −cumulative balance cost, the mean over
+# `trials` seeded trials (the same seeds for every candidate).
+exoskeleton:
+  device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
+  bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
+  tuning:
+    iterations: 4           # the paper ran 600; see config/paper.yaml
+    initial: 2              # quasi-random (Sobol) points before log-EI steps
+    trials: 5
+    duration: 3.0
+    seed: 0
+    workers: 2              # trials run in parallel within one tuning job
+    push: {times: [1.0, 2.0], force: 120.0, duration: 0.2, body: pelvis}
+  push_test: {without: exo_off, with: exo_on}
 
 analysis:
   settle_time: 0.5          # s at the start of a trial left out of standing statistics

@@ -1,7 +1,7 @@
 # The paper's scale: 2,800 healthy and 1,280 injured trials of 5 s on MS-Human-700.
-#   snakemake --cores 16 --configfile config/paper.yaml --config model_path=/path/to/mj_fullbody_simple.xml
-# (or set HBC_MS_HUMAN_700). A file given with --configfile is merged over
-# config/config.yaml, so every key is spelled out here.
+#   snakemake --cores 16 --replace-workflow-config --configfile config/paper.yaml --config model_path=/path/to/mj_fullbody_simple.xml
+# (or set HBC_MS_HUMAN_700). --replace-workflow-config: this file replaces
+# config/config.yaml instead of being merged over it.
 # On 2 cores this is weeks of compute (about 6 CPU-minutes per MS-Human-700 trial);
 # see README, "Running at scale".
 
@@ -9,7 +9,7 @@ model: ms-human-700
 model_path: null
 base_seed: 2026
 duration: 5.0
-trials_per_shard: 20        # 140 + 64 shard jobs
+trials_per_shard: 20        # 140 + 64 + 2 × 10 shard jobs
 threads_per_trial: 1
 
 settings: {}
@@ -20,6 +20,29 @@ conditions:
   injured:
     trials: 1280
     muscle_force_scale: {rectus_femoris.left: 0.3}
+
+  exo_off:
+    trials: 200
+    seed_key: push_test
+    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+  exo_on:
+    trials: 200
+    seed_key: push_test
+    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+    exo: optimised
+
+exoskeleton:
+  device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
+  bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
+  tuning:
+    iterations: 600         # as in the paper
+    initial: 10
+    trials: 5
+    duration: 5.0
+    seed: 0
+    workers: 5
+    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+  push_test: {without: exo_off, with: exo_on}
 
 analysis:
   settle_time: 0.5

@@ -1,5 +1,5 @@
 # A tiny study for tests and a quick look at the workflow (about a minute on 2 cores):
-# snakemake --cores 2 --configfile config/tiny.yaml
+# snakemake --cores 2 --replace-workflow-config --configfile config/tiny.yaml
 model: myofullbody
 model_path: null
 base_seed: 1
@@ -14,6 +14,21 @@ conditions:
   injured:
     trials: 1
     muscle_force_scale: {rectus_femoris.left: 0.3}
+  exo_off:
+    trials: 1
+    seed_key: push_test
+    push: {times: [0.02], force: 100.0, duration: 0.02}
+  exo_on:
+    trials: 1
+    seed_key: push_test
+    push: {times: [0.02], force: 100.0, duration: 0.02}
+    exo: optimised
+exoskeleton:
+  device: {torque_limit: 60.0, kd_t: 20.0}
+  bounds: {kp_e: [0, 200], kd_e: [0, 20], kp_t: [0, 400], w: [0, 1]}
+  tuning: {iterations: 3, initial: 2, trials: 2, duration: 0.04, workers: 2,
+           push: {times: [0.01], force: 100.0, duration: 0.02}}
+  push_test: {without: exo_off, with: exo_on}
 analysis:
   settle_time: 0.0
   com_examples: 2

@@ -193,3 +193,13 @@ def emg_summary(df, columns: dict[str, list[int]]) -> list[dict]:
         out += [{"condition": cond, "muscle": m, "trials": len(np.unique(trial)), "rms_activation_pct": v,
                  "share_pct": 100 * shares[m]} for m, v in rms_by.items()]
     return out
+
+
+def wilson(successes: int, n: int, z: float = 1.959964) -> dict:
+    """Success rate with its Wilson score interval (95 % by default)."""
+    if n == 0:
+        return {"rate": float("nan"), "ci_low": float("nan"), "ci_high": float("nan")}
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return {"rate": p, "ci_low": max(0.0, centre - half), "ci_high": min(1.0, centre + half)}

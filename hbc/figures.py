@@ -169,3 +169,49 @@ def emg(simulated: list[dict], reference: list[dict], muscles: list[str]):
     axes[1].set_title("distribution of activity over the lower-leg muscles", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def bo_history(rows: list[dict]):
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    it = [r["iteration"] + 1 for r in rows]
+    ax.plot(it, [r["best_so_far"] for r in rows], "-", color="k", label="best so far")
+    for phase, marker in (("initial", "s"), ("ei", "o")):
+        pts = [(r["iteration"] + 1, r["objective"]) for r in rows if r["phase"] == phase]
+        if pts:
+            ax.scatter(*zip(*pts), marker=marker, s=18, label="quasi-random start" if phase == "initial" else "log-EI step")
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("objective: −cumulative cost (mean of trials)")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def success_rates(rows: list[dict]):
+    """rows: condition, trials, stood, rate, ci_low, ci_high."""
+    fig, ax = plt.subplots(figsize=(4, 3.6))
+    x = np.arange(len(rows))
+    rate = np.array([r["rate"] for r in rows])
+    err = np.array([[r["rate"] - r["ci_low"], r["ci_high"] - r["rate"]] for r in rows]).T
+    ax.bar(x, 100 * rate, color=[CONDITION_COLOURS[i % 6] for i in range(len(rows))], alpha=0.8)
+    ax.errorbar(x, 100 * rate, yerr=100 * err, fmt="none", color="k", capsize=4)
+    ax.set_xticks(x, [f"{r['condition']}\n{r['stood']}/{r['trials']}" for r in rows])
+    ax.set_ylabel("stood through the pushes (%), 95 % Wilson CI")
+    ax.set_ylim(0, 105)
+    return fig
+
+
+def muscle_activation_bars(table: list[dict], conditions: list[str], muscles: list[str]):
+    """table rows: condition, trial_id, name (muscle group), mean activation. Mean ± SE over trials."""
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    x = np.arange(len(muscles))
+    width = 0.8 / max(1, len(conditions))
+    for i, c in enumerate(conditions):
+        means, ses = [], []
+        for m in muscles:
+            v = np.array([r["mean"] for r in table if r["condition"] == c and r["name"] == m])
+            means.append(100 * v.mean() if len(v) else np.nan)
+            ses.append(100 * v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0)
+        ax.bar(x + i * width, means, width, yerr=ses, capsize=3, color=CONDITION_COLOURS[i % 6], label=c)
+    ax.set_xticks(x + width * (len(conditions) - 1) / 2, [m.replace("_", " ") for m in muscles])
+    ax.set_ylabel("mean activation before any fall (%)")
+    ax.legend(fontsize=8)
+    return fig

@@ -11,6 +11,7 @@ import numpy as np
 
 from .errors import HbcError
 from .profile import Profile, load_profile_file, resolve, root_joints
+from .exo import Exoskeleton, add_actuators
 from .push import Push
 from .stance import balanced, ground_gap
 
@@ -23,10 +24,12 @@ class Condition:
     # muscle actuator name (or "group.side" of the profile, e.g. rectus_femoris.left) -> factor
     muscle_force_scale: dict[str, float] = field(default_factory=dict)
     push: Push | None = None
+    exo: Exoskeleton | None = None  # hip exoskeleton added to the model
 
     def to_dict(self):
         return {"name": self.name, "muscle_force_scale": dict(self.muscle_force_scale),
-                "push": self.push.to_dict() if self.push else None}
+                "push": self.push.to_dict() if self.push else None,
+                "exo": self.exo.to_dict() if self.exo else None}
 
 
 BUILTIN_CONDITIONS = {
@@ -73,17 +76,23 @@ def _weld_root(spec: mujoco.MjSpec, model: mujoco.MjModel) -> None:
         spec.delete(spec.joint(model.joint(int(j)).name))
 
 
-def load_model(profile: str = "myofullbody", path=None, *, weld_root: bool = False) -> mujoco.MjModel:
-    """Compile the model a profile names. weld_root=True is a test copy with the
-    root joints removed (the pelvis fixed in the world), never used by a trial."""
+def load_model(profile: str = "myofullbody", path=None, *, weld_root: bool = False,
+               exo: Exoskeleton | None = None) -> mujoco.MjModel:
+    """Compile the model a profile names, with the hip exoskeleton's actuators if given.
+    weld_root=True is a test copy with the root joints removed (the pelvis fixed in the
+    world), never used by a trial."""
     raw = load_profile_file(profile)
     xml = model_xml_path(raw, path)
     try:
         spec = mujoco.MjSpec.from_file(str(xml))
+        if exo is not None:
+            add_actuators(spec, raw["hip_flexion"], exo)
         model = spec.compile()
         if weld_root:
             _weld_root(spec, model)
             model = spec.compile()
+    except HbcError:
+        raise
     except Exception as e:  # mujoco raises ValueError with multi-line messages
         raise HbcError(f"cannot load model {xml}: {str(e).splitlines()[0]}") from None
     return model
@@ -118,11 +127,12 @@ def build(profile_name: str = "myofullbody", path=None, condition: Condition | N
           profile_path: str | None = None, *, weld_root: bool = False):
     """(model, profile, applied changes) for a trial."""
     raw = load_profile_file(profile_path or profile_name)
-    model = load_model(profile_path or profile_name, path, weld_root=weld_root)
+    condition = condition or Condition()
+    model = load_model(profile_path or profile_name, path, weld_root=weld_root, exo=condition.exo)
     profile = resolve(raw, model)
     if not weld_root:  # a welded copy has no root to lean
         profile = balanced(model, profile)
-    applied = apply_condition(model, profile, condition or Condition())
+    applied = apply_condition(model, profile, condition)
     return model, profile, applied
 
 

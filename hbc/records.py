@@ -39,7 +39,8 @@ FRAME_SCHEMA = pa.schema([
     ("support_points", pa.list_(pa.float32())), ("points_in_contact", pa.list_(pa.bool_())),
     ("qpos", pa.list_(pa.float64())), ("qvel", pa.list_(pa.float64())),
     ("muscle_force", pa.list_(pa.float32())), ("activation", pa.list_(pa.float32())),
-    ("contacts", pa.list_(CONTACT)), ("plan_cost", pa.float64()),
+    ("contacts", pa.list_(CONTACT)), ("plan_cost", pa.float64()), ("cost", pa.float64()),
+    ("exo_torque", pa.list_(pa.float32())), ("exo_power", pa.list_(pa.float32())),
 ])
 
 
@@ -75,7 +76,8 @@ def frames_table(trial_id: str, frames) -> pa.Table:
         "points_in_contact": [np.asarray(p, bool) for p in frames.points_in_contact],
         "qpos": frames.qpos, "qvel": frames.qvel,
         "muscle_force": frames.muscle_force, "activation": frames.activation,
-        "contacts": contacts, "plan_cost": frames.plan_cost,
+        "contacts": contacts, "plan_cost": frames.plan_cost, "cost": frames.cost,
+        "exo_torque": frames.exo_torque or [[]] * n, "exo_power": frames.exo_power or [[]] * n,
     }
     return pa.table({k: pa.array(v, type=FRAME_SCHEMA.field(k).type) for k, v in cols.items()},
                     schema=FRAME_SCHEMA)

@@ -12,6 +12,7 @@ import numpy as np
 from .config import HbcConfig
 from .controller import LowLevelController
 from .cost import BalanceCost, state_from_arrays
+from .exo import ExoPolicy
 from .profile import Profile
 
 VEL = mujoco.mjtStage.mjSTAGE_VEL.value
@@ -27,7 +28,8 @@ def rollout_model(model: mujoco.MjModel, timestep: float) -> mujoco.MjModel:
 
 
 class Rollouts:
-    def __init__(self, model: mujoco.MjModel, profile: Profile, config: HbcConfig, cost: BalanceCost):
+    def __init__(self, model: mujoco.MjModel, profile: Profile, config: HbcConfig, cost: BalanceCost,
+                 exo: ExoPolicy | None = None):
         p = config.planner
         self.model = rollout_model(model, p.rollout_timestep)
         self.profile = profile
@@ -40,6 +42,9 @@ class Rollouts:
         self.length, self.velocity = b.bind("actuator_length"), b.bind("actuator_velocity")
         self.xpos, self.xmat, self.com = b.bind("xpos"), b.bind("xmat"), b.bind("subtree_com")
         self.ids, self.act_adr = self.controller.ids, self.controller.act_adr
+        self.exo = exo
+        if exo is not None:
+            self.qvel, self.cvel = b.bind("qvel"), b.bind("cvel")
         self._bad_before = np.zeros(p.particles, dtype=np.int64)
 
     def replay(self, state: np.ndarray, controls: list[np.ndarray]) -> None:
@@ -51,9 +56,11 @@ class Rollouts:
             self.ctrl[:, self.ids] = u
             self.batch.step(stage=VEL)
 
-    def costs(self, state: np.ndarray, target_length: np.ndarray, controls: list | None = None) -> np.ndarray:
+    def costs(self, state: np.ndarray, target_length: np.ndarray, controls: list | None = None,
+              exo_targets: tuple | None = None) -> np.ndarray:
         """Mean cost per step over the horizon for each particle's muscle-length target
-        (`controls`, if given, receives the controls of every step)."""
+        (`controls`, if given, receives the controls of every step). exo_targets: per
+        particle (hip-flexion targets (n, 2), pelvis-tilt target (n,)) of the exoskeleton."""
         b = self.batch
         b.state[:] = state
         b.forward(stage=VEL)
@@ -66,6 +73,10 @@ class Rollouts:
             u = self.controller.control(target_length, self.length[:, self.ids],
                                         self.velocity[:, self.ids], self.act[:, self.act_adr])
             self.ctrl[:, self.ids] = u
+            if self.exo is not None:
+                p = self.profile.pelvis
+                self.ctrl[:, self.exo.ids] = self.exo.torque(self.qpos, self.qvel, self.xmat[:, p],
+                                                             self.cvel[:, p, :3], *exo_targets)
             if controls is not None:
                 controls.append(u)
             try:

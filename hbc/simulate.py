@@ -33,6 +33,8 @@ def nonfoot_contact(frames, feet_parts=("foot",)):
 def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
     """What the condition changed in this trial: muscle factors applied, pushes given."""
     changes = {"muscle_force_scale": applied}
+    if condition.exo:
+        changes["exo"] = condition.exo.to_dict()
     if condition.push:
         changes["push"] = {**condition.push.to_dict(),
                            "directions_deg": np.degrees(condition.push.directions(seed)).round(3).tolist()}
@@ -83,7 +85,7 @@ def simulate(model_name: str, condition: Condition, seed: int, duration: float, 
     model, profile, applied = build(model_name, model_path, condition, profile_path)
     config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
-    result = run_trial(model, profile, config, seed, duration, progress, push=condition.push)
+    result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo)
     row = summarise(result, profile.name, condition, applied, seed, duration, config)
     meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist()}
     frames = records.with_metadata(records.frames_table(row["trial_id"], result.frames), meta)

@@ -17,6 +17,7 @@ import pyarrow as pa
 from . import records
 from .config import effective_config
 from .errors import ConfigError
+from .exo import Exoskeleton
 from .model import Condition, build
 from .push import Push
 from .simulate import frame_metadata, summarise
@@ -37,14 +38,15 @@ def shard_indices(trials: int, per_shard: int, shard: int) -> list[int]:
 
 
 def condition_from_spec(name: str, spec: dict | None) -> Condition:
-    """A condition of the study config: muscle_force_scale {muscle or group.side: factor}
-    and push {times, force, duration, body}."""
+    """A condition of the study config: muscle_force_scale {muscle or group.side: factor},
+    push {times, force, duration, body} and exo {torque_limit, gains, ...}."""
     spec = spec or {}
     scale = spec.get("muscle_force_scale") or {}
     if not isinstance(scale, dict):
         raise ConfigError(f"bad config value conditions.{name}.muscle_force_scale: expected a mapping")
     push = Push.from_spec(f"conditions.{name}.push", spec["push"]) if spec.get("push") else None
-    return Condition(name, {str(k): v for k, v in scale.items()}, push)
+    exo = Exoskeleton.from_spec(f"conditions.{name}.exo", spec["exo"]) if spec.get("exo") is not None else None
+    return Condition(name, {str(k): v for k, v in scale.items()}, push, exo)
 
 
 def run_shard(model_name: str, condition: Condition, seeds: list[int], duration: float,
@@ -57,7 +59,7 @@ def run_shard(model_name: str, condition: Condition, seeds: list[int], duration:
     for n, seed in enumerate(seeds, 1):
         log.write(f"trial {n}/{len(seeds)}: {profile.name}/{condition.name} seed {seed}\n")
         result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
-                           push=condition.push)
+                           push=condition.push, exo=condition.exo)
         row = summarise(result, profile.name, condition, applied, seed, duration, config)
         rows.append(row)
         frame_tables.append(records.frames_table(row["trial_id"], result.frames))

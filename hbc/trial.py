@@ -14,7 +14,8 @@ from . import support
 from .config import HbcConfig
 from .controller import LowLevelController
 from .errors import HbcError
-from .cost import BalanceCost, support_point_positions
+from .exo import ExoPolicy, Exoskeleton
+from .cost import BalanceCost, state_from_arrays, support_point_positions
 from .model import place_on_ground
 from .planner import MPPI
 from .posture import PostureKinematics
@@ -42,6 +43,9 @@ class Frames:
     activation: list = field(default_factory=list)
     contacts: list = field(default_factory=list)  # list of dict(body, part, force, pos)
     plan_cost: list = field(default_factory=list)
+    cost: list = field(default_factory=list)  # the balance cost of the frame's own state
+    exo_torque: list = field(default_factory=list)  # (2,) N·m left, right; empty without exoskeleton
+    exo_power: list = field(default_factory=list)  # (2,) W
 
 
 @dataclass
@@ -125,7 +129,8 @@ def push_body(model: mujoco.MjModel, profile: Profile, name: str) -> int:
 
 
 def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
-              progress: Callable | None = None, push: Push | None = None) -> TrialResult:
+              progress: Callable | None = None, push: Push | None = None,
+              exo: Exoskeleton | None = None) -> TrialResult:
     start_wall = time.perf_counter()
     rng = np.random.default_rng(seed)
     pushes = push.schedule(seed) if push else []
@@ -141,9 +146,15 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
 
     cost = BalanceCost(profile, config.cost, standing_height)
     controller = LowLevelController(model, config.controller, model.opt.timestep)
-    rollouts = Rollouts(model, profile, config, cost)
+    policy = ExoPolicy(model, profile, exo) if exo else None
+    rollouts = Rollouts(model, profile, config, cost, policy)
     lo, hi = profile.planned_range.T
-    planner = MPPI(config.planner, profile.planned_sigma, lo, hi, rng)
+    sigma0 = profile.planned_sigma
+    nzp = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton
+    if exo:
+        lo, hi = np.append(lo, -exo.tilt_range), np.append(hi, exo.tilt_range)
+        sigma0 = np.append(sigma0, exo.tilt_sigma)
+    planner = MPPI(config.planner, sigma0, lo, hi, rng)
 
     dt = model.opt.timestep
     nsteps = int(round(duration / dt))
@@ -152,29 +163,37 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
     nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION)
     state = np.empty(nstate)
     mean = profile.q_ref[profile.planned_qpos].copy()
+    if exo:
+        mean = np.append(mean, 0.0)
     sigma = None
     target_length = None
+    exo_target = None
     best_cost = float("nan")
     frames = Frames()
     start_points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
     diverged = False
     ids = controller.ids
 
+    def exo_targets(z):
+        return (policy.hip_targets(z[:, :nzp]), z[:, nzp]) if policy else None
+
     def plan():
-        nonlocal mean, sigma, target_length, best_cost
+        nonlocal mean, sigma, target_length, best_cost, exo_target
         applied = data.xfrc_applied.copy()
         data.xfrc_applied[:] = 0  # a push is a disturbance the planner does not know of
         mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
         data.xfrc_applied[:] = applied
 
         def score(z):
-            return rollouts.costs(state, kin.actuator_lengths(kin.target_qpos(z))[:, ids])
+            return rollouts.costs(state, kin.actuator_lengths(kin.target_qpos(z[:, :nzp]))[:, ids],
+                                  exo_targets=exo_targets(z))
 
         result = planner.optimise(score, mean, sigma if config.planner.warm_start else None)
         if config.planner.warm_start:
             mean, sigma = result.mean, None
         best_cost = result.best_cost
-        target_length = kin.actuator_lengths(kin.target_qpos(result.mean[None]))[0, ids]
+        target_length = kin.actuator_lengths(kin.target_qpos(result.mean[None, :nzp]))[0, ids]
+        exo_target = exo_targets(result.mean[None])
 
     def record():
         mujoco.mj_subtreeVel(model, data)
@@ -195,6 +214,13 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         frames.activation.append(data.act[controller.act_adr].astype(np.float32))
         frames.contacts.append(contacts)
         frames.plan_cost.append(best_cost)
+        frames.cost.append(float(cost(state_from_arrays(profile, data.xpos[None], data.xmat[None],
+                                                        data.subtree_com[None], data.qpos[None],
+                                                        data.subtree_linvel[None, 0, :2]))[0]))
+        if policy:
+            torque = data.actuator_force[policy.ids].copy()
+            frames.exo_torque.append(torque.astype(np.float32))
+            frames.exo_power.append((torque * data.qvel[policy.dadr]).astype(np.float32))
 
     feet = set(profile.feet)
     stop_at = np.inf
@@ -213,6 +239,9 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         if step % frame_stride == 0:
             record()
         data.ctrl[ids] = controller.control_data(target_length, data)
+        if policy:
+            data.ctrl[policy.ids] = policy.torque(data.qpos, data.qvel, data.xmat[profile.pelvis],
+                                                  data.cvel[profile.pelvis, :3], *exo_target)[0]
         mujoco.mj_step2(model, data)
         if any(data.warning[w].number for w in _BAD) or not np.isfinite(data.qpos).all():
             diverged = True

@@ -24,6 +24,9 @@ def _frames(n=3, nq=4, nm=2):
         f.activation.append(np.full(nm, 0.2, np.float32))
         f.contacts.append([{"body": "calcn_r", "part": "foot", "force": 400.0, "pos": [0.0, 0.1, 0.0]}] * (i + 1))
         f.plan_cost.append(1.5)
+        f.cost.append(2.0 + i)
+        f.exo_torque.append(np.array([1.0, -1.0], np.float32))
+        f.exo_power.append(np.array([0.5, 0.0], np.float32))
     return f
 
 
@@ -39,6 +42,15 @@ def test_frames_round_trip_through_parquet(tmp_path):
     assert rows[2]["qpos"] == [2.0, 3.0, 4.0, 5.0]
     assert len(rows[2]["contacts"]) == 3 and rows[2]["contacts"][0]["part"] == "foot"
     assert rows[1]["com_y"] == pytest.approx(0.1)
+    assert rows[2]["cost"] == 4.0 and rows[0]["exo_torque"] == [1.0, -1.0]
+
+
+def test_frames_without_an_exoskeleton_have_empty_exo_lists():
+    f = _frames()
+    f.exo_torque.clear()
+    f.exo_power.clear()
+    rows = records.frames_table("m/healthy/1", f).to_pylist()
+    assert all(r["exo_torque"] == [] and r["exo_power"] == [] for r in rows)
 
 
 def test_trial_rows_follow_the_schema(tmp_path):

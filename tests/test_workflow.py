@@ -1,5 +1,7 @@
 """The Snakemake workflow on config/tiny.yaml: a real run, then dry runs after edits."""
 
+import json
+import os
 import re
 import shutil
 import subprocess
@@ -15,11 +17,14 @@ from hbc.study import trial_seed
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg"]
+FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
+           "push_success", "push_glutei"]
+ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites",
+                  "rectus_femoris", "emg"}
 
 
 def snakemake(workdir, *args, check=True):
-    r = subprocess.run([*SNAKEMAKE, "--configfile", "config/tiny.yaml", *args], cwd=workdir,
+    r = subprocess.run([*SNAKEMAKE, "--replace-workflow-config", "--configfile", "config/tiny.yaml", *args], cwd=workdir,
                        capture_output=True, text=True, timeout=600)
     if check and r.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
@@ -68,29 +73,44 @@ def test_tiny_study_writes_every_output(study):
     con = duckdb.connect()
     trials = con.sql("SELECT condition, seed FROM read_parquet('%s/results/trials/**/*.parquet', "
                      "hive_partitioning = true) ORDER BY ALL" % study).fetchall()
-    expected = sorted((c, trial_seed(cfg["base_seed"], c, i))
+    expected = sorted((c, trial_seed(cfg["base_seed"], spec.get("seed_key", c), i))
                       for c, spec in cfg["conditions"].items() for i in range(spec["trials"]))
     assert trials == expected
     frames = pq.read_table(study / "results/frames/condition=healthy/shard-0.parquet", columns=["trial_id", "time"])
     assert frames.num_rows == round(cfg["duration"] * 500) + 1
 
 
+def test_exo_on_runs_with_the_tuned_gains_and_exo_off_without(study):
+    gains = json.loads((study / "results/exo/best_gains.json").read_text())
+    history = pq.read_table(study / "results/exo/bo_history.parquet").to_pylist()
+    assert len(history) == 3 and max(r["objective"] for r in history) == history[-1]["best_so_far"]
+    best = max(history, key=lambda r: r["objective"])
+    assert gains["kp_e"] == best["kp_e"] and gains["torque_limit"] == 60.0
+    on = pq.read_table(study / "results/trials/condition=exo_on/shard-0.parquet").to_pylist()[0]
+    off = pq.read_table(study / "results/trials/condition=exo_off/shard-0.parquet").to_pylist()[0]
+    assert on["seed"] == off["seed"]  # the same pushes with and without assistance
+    on_changes, off_changes = json.loads(on["condition_changes"]), json.loads(off["condition_changes"])
+    assert on_changes["exo"]["kp_e"] == gains["kp_e"] and "exo" not in off_changes
+    assert on_changes["push"]["directions_deg"] == off_changes["push"]["directions_deg"]
+    torque = pq.read_table(study / "results/frames/condition=exo_on/shard-0.parquet", columns=["exo_torque"])
+    assert all(len(t) == 2 for t in torque["exo_torque"].to_pylist())
+    assert any(abs(x) > 0 for t in torque["exo_torque"].to_pylist() for x in t)
+
+
 def test_database_and_query(study):
     con = duckdb.connect(str(study / "results/hbc.duckdb"), read_only=True)
-    import os
-
     cwd = os.getcwd()
     os.chdir(study)  # the views' globs are relative to the workflow's folder
     try:
         n = con.execute("SELECT count(*) FROM events").fetchone()[0]
-        assert n == con.execute("SELECT count(DISTINCT trial_id) FROM frames").fetchone()[0] == 3
+        assert n == con.execute("SELECT count(DISTINCT trial_id) FROM frames").fetchone()[0] == 5
     finally:
         os.chdir(cwd)
     r = subprocess.run([sys.executable, "-m", "hbc", "query", "--csv", "--results", str(study / "results"),
                         "SELECT condition, count(*) AS n FROM trials GROUP BY ALL ORDER BY 1"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.split() == ["condition,n", "healthy,2", "injured,1"]
+    assert r.stdout.split() == ["condition,n", "exo_off,1", "exo_on,1", "healthy,2", "injured,1"]
 
 
 def test_nothing_to_do_after_a_run(study):
@@ -105,7 +125,7 @@ def test_editing_one_condition_reruns_only_its_shards(study):
         edit_config(study, lambda c: c["conditions"]["injured"]["muscle_force_scale"].update({"rectus_femoris.left": 0.3}))
     shards = [w for rule, w in jobs if rule == "simulate_shard"]
     assert shards == [{"condition": "injured", "shard": "0"}]
-    assert {rule for rule, _ in jobs} == {"simulate_shard", "events", "database", "all", *FIGURES}
+    assert {rule for rule, _ in jobs} == ANALYSIS_RULES | {"simulate_shard"}
 
 
 def test_adding_trials_adds_shards_only(study):
@@ -125,7 +145,18 @@ def test_a_study_setting_reruns_every_shard(study):
     finally:
         edit_config(study, lambda c: c["settings"]["planner"].update(particles=4))
     assert sorted((w["condition"], w["shard"]) for r, w in jobs if r == "simulate_shard") == [
-        ("healthy", "0"), ("healthy", "1"), ("injured", "0")]
+        ("exo_off", "0"), ("exo_on", "0"), ("healthy", "0"), ("healthy", "1"), ("injured", "0")]
+    assert "tune_exo" in {r for r, _ in jobs}  # the tuning trials use the same settings
+
+
+def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
+    edit_config(study, lambda c: c["exoskeleton"]["bounds"].update(kp_e=[0, 150]))
+    try:
+        jobs = planned_jobs(study)
+    finally:
+        edit_config(study, lambda c: c["exoskeleton"]["bounds"].update(kp_e=[0, 200]))
+    assert [w for r, w in jobs if r == "simulate_shard"] == [{"condition": "exo_on", "shard": "0"}]
+    assert {"tune_exo", "exo_bo_figure", "push_test"} <= {r for r, _ in jobs}
 
 
 @pytest.mark.parametrize("bad, message", [

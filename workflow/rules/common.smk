@@ -7,7 +7,7 @@ from hbc.errors import HbcError
 from hbc.model import model_xml_path
 from hbc.profile import load_profile_file
 from snakemake.exceptions import WorkflowError
-from hbc.study import condition_from_spec, shard_plan
+from hbc.study import condition_from_spec, shard_plan, trial_seed
 
 min_version("9.0")
 
@@ -15,6 +15,13 @@ min_version("9.0")
 SHARDS = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
 CONDITIONS = list(config["conditions"])
 ANALYSIS = config["analysis"]
+# the condition others are drawn against (the healthy contour, the first CoM paths)
+REFERENCE = ANALYSIS.get("reference_condition") or (
+    "healthy" if "healthy" in CONDITIONS else CONDITIONS[0]
+)
+EXO = config.get(
+    "exoskeleton"
+)  # the hip exoskeleton, its tuning and push test (optional)
 
 
 def condition_settings(condition):
@@ -27,11 +34,21 @@ def condition_settings(condition):
 def check_study():
     """Fail before any job starts: unknown model or profile, bad settings."""
     try:
+        if REFERENCE not in CONDITIONS:
+            raise HbcError(
+                f"analysis.reference_condition: no condition named {REFERENCE!r}"
+            )
         raw = load_profile_file(config["model"])
         model_xml_path(raw, config.get("model_path"))
         groups = raw["muscles"]
         for name, spec in config["conditions"].items():
             effective_config(None, condition_settings(name))
+            if spec.get("exo") == "optimised":
+                if not EXO:
+                    raise HbcError(
+                        f"conditions.{name}.exo is 'optimised' but the config has no exoskeleton section"
+                    )
+                spec = {**spec, "exo": EXO.get("device", {})}
             condition_from_spec(name, spec)
             for key in spec.get("muscle_force_scale", {}):
                 group, _, side = key.partition(".")
@@ -67,9 +84,9 @@ def shard_settings(wildcards):
 
 
 def condition_changes(wildcards):
-    """What the condition changes in the model and the trial (muscles, pushes)."""
+    """What the condition changes in the model and the trial (muscles, pushes, exoskeleton)."""
     spec = config["conditions"][wildcards.condition]
-    changes = {k: spec[k] for k in ("muscle_force_scale", "push") if k in spec}
+    changes = {k: spec[k] for k in ("muscle_force_scale", "push", "exo") if k in spec}
     return json.dumps(changes, sort_keys=True)
 
 
@@ -80,3 +97,42 @@ def study_records(wildcards):
 wildcard_constraints:
     condition="[A-Za-z0-9_-]+",
     shard=r"\d+",
+
+
+def exo_gains_input(wildcards):
+    """The tuned gains, for a condition whose exoskeleton is `optimised`."""
+    spec = config["conditions"][wildcards.condition]
+    return (
+        {"gains": "results/exo/best_gains.json"}
+        if spec.get("exo") == "optimised"
+        else {}
+    )
+
+
+def exo_tuning_params(wildcards):
+    t = EXO["tuning"]
+    seeds = [
+        trial_seed(config["base_seed"], "exo_tuning", i) for i in range(t["trials"])
+    ]
+    tuning = {
+        "device": EXO.get("device", {}),
+        "bounds": EXO["bounds"],
+        "iterations": t["iterations"],
+        "initial": t["initial"],
+        "seed": t.get("seed", 0),
+        "seeds": seeds,
+        "duration": t["duration"],
+        "push": t.get("push"),
+    }
+    return json.dumps(tuning, sort_keys=True)
+
+
+def push_test_files(kind):
+    pt = EXO["push_test"]
+    return shard_files(kind, [pt["without"], pt["with"]])
+
+
+def exo_outputs():
+    if not EXO:
+        return []
+    return [rules.exo_bo_figure.output, rules.push_test.output]

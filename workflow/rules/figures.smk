@@ -11,7 +11,7 @@ rule com_trajectories:
     conda:
         "../../envs/hbc.yaml"
     params:
-        reference=CONDITIONS[0],
+        reference=REFERENCE,
         examples=ANALYSIS["com_examples"],
         model=config["model"],
     script:
@@ -32,7 +32,7 @@ rule balance_region:
     conda:
         "../../envs/hbc.yaml"
     params:
-        reference=CONDITIONS[0],
+        reference=REFERENCE,
         settle=ANALYSIS["settle_time"],
         mass=ANALYSIS["balance_region_mass"],
         bin=ANALYSIS["balance_region_bin"],

@@ -1,4 +1,6 @@
 rule simulate_shard:
+    input:
+        unpack(exo_gains_input),
     output:
         trials="results/trials/condition={condition}/shard-{shard}.parquet",
         frames="results/frames/condition={condition}/shard-{shard}.parquet",

@@ -61,13 +61,57 @@ properties:
             force: {type: number, minimum: 0}
             duration: {type: number, exclusiveMinimum: 0}
             body: {type: string}
+        exo:
+          description: the hip exoskeleton, "optimised" (the tuned gains) or its settings (hbc/exo.py)
+          oneOf:
+            - {type: string, enum: [optimised]}
+            - {type: object}
         settings:
           type: object
+  exoskeleton:
+    type: object
+    additionalProperties: false
+    required: [bounds, tuning, push_test]
+    properties:
+      device:
+        type: object
+        description: torque_limit, kd_t, tilt_sigma, tilt_range and any fixed gains (hbc/exo.py)
+      bounds:
+        type: object
+        description: gain -> [low, high], the box Bayesian optimisation searches
+        additionalProperties:
+          type: array
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+      tuning:
+        type: object
+        additionalProperties: false
+        required: [iterations, initial, trials, duration]
+        properties:
+          iterations: {type: integer, minimum: 1}
+          initial: {type: integer, minimum: 1}
+          trials: {type: integer, minimum: 1}
+          duration: {type: number, exclusiveMinimum: 0}
+          seed: {type: integer, minimum: 0, default: 0}
+          workers: {type: integer, minimum: 1, default: 2}
+          push:
+            type: [object, "null"]
+      push_test:
+        type: object
+        additionalProperties: false
+        required: [without, with]
+        properties:
+          without: {type: string}
+          with: {type: string}
   analysis:
     type: object
     additionalProperties: false
     default: {}
     properties:
+      reference_condition:
+        type: string
+        description: the condition others are compared with (default healthy, else the first)
       settle_time:
         type: number
         minimum: 0

@@ -8,11 +8,15 @@ from hbc.errors import HbcError
 from hbc.study import condition_from_spec, run_shard
 
 p, w, o = snakemake.params, snakemake.wildcards, snakemake.output  # noqa: F821 (set by Snakemake)
+changes = json.loads(p.condition)
+if changes.get("exo") == "optimised":  # the device of the config with the tuned gains
+    with open(snakemake.input.gains) as fh:  # noqa: F821
+        changes["exo"] = json.load(fh)
 with open(snakemake.log[0], "w") as log:  # noqa: F821
     try:
         run_shard(
             p.model,
-            condition_from_spec(w.condition, json.loads(p.condition)),
+            condition_from_spec(w.condition, changes),
             list(p.seeds),
             p.duration,
             merged(json.loads(p.settings), {"planner": {"threads": snakemake.threads}}),  # noqa: F821

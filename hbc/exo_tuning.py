@@ -1,0 +1,66 @@
+"""Tuning the exoskeleton's gains by Bayesian optimisation (the paper's Algorithm 2).
+
+Objective of gains x: the negative cumulative balance cost of a trial (the integral of the
+cost over time, run to the end even after a fall, so that falling never pays), averaged
+over the same seeded trials for every x.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import sys
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from . import bo
+from .config import effective_config, merged
+from .errors import ConfigError
+from .exo import GAINS, Exoskeleton
+from .model import Condition, build
+from .push import Push
+from .trial import run_trial
+
+
+@functools.lru_cache(maxsize=2)
+def _built(model_name: str, model_path, exo_json: str, push_json: str):
+    exo = Exoskeleton(**json.loads(exo_json))
+    push = Push(**json.loads(push_json)) if push_json != "null" else None
+    cond = Condition("exo_tuning", {}, push, exo)
+    return build(model_name, model_path, cond), cond
+
+
+def cumulative_cost(model_name: str, model_path, exo: Exoskeleton, push: Push | None, seed: int,
+                    duration: float, values: dict | None) -> float:
+    push_json = json.dumps(dataclasses.asdict(push)) if push else "null"
+    (model, profile, _), cond = _built(model_name, model_path, json.dumps(dataclasses.asdict(exo)), push_json)
+    config = effective_config(profile.raw.get("settings"),
+                              merged(values, {"stop_after_fall": -1.0, "planner": {"threads": 1}}))
+    result = run_trial(model, profile, config, seed, duration, push=cond.push, exo=cond.exo)
+    cost = np.asarray(result.frames.cost, float)
+    if result.diverged or not np.isfinite(cost).all():
+        return float("inf")
+    return float(cost.sum() / config.frame_rate)
+
+
+def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: Push | None, seeds: list[int],
+         duration: float, values: dict | None, iterations: int, initial: int, history, seed: int = 0,
+         workers: int = 1, log=sys.stderr) -> list[dict]:
+    unknown = [k for k in bounds if k not in GAINS]
+    if unknown:
+        raise ConfigError(f"bad exoskeleton bound {unknown[0]!r} (tunable: {', '.join(GAINS)})")
+    bounds = {k: (float(lo), float(hi)) for k, (lo, hi) in bounds.items()}
+
+    with ProcessPoolExecutor(max(1, workers)) as pool:
+        def objective(gains: dict) -> float:
+            exo = dataclasses.replace(device, **gains)
+            costs = list(pool.map(cumulative_cost, *zip(*[(model_name, model_path, exo, push, s, duration, values)
+                                                          for s in seeds])))
+            finite = [c for c in costs if np.isfinite(c)]
+            # a diverged trial scores as the worst finite one of the same x, doubled
+            worst = 2 * max(finite) if finite else 1e9
+            return -float(np.mean([c if np.isfinite(c) else worst for c in costs]))
+
+        return bo.optimise(objective, bounds, iterations, initial, history, seed=seed, log=log)

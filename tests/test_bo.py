@@ -1,0 +1,62 @@
+import numpy as np
+import pytest
+
+from hbc import bo
+from hbc.errors import ConfigError
+
+BOUNDS = {"a": (0.0, 10.0), "b": (-1.0, 1.0)}
+OPTIMUM = {"a": 3.0, "b": 0.4}
+
+
+def quadratic(p):
+    return -(((p["a"] - OPTIMUM["a"]) / 10) ** 2 + ((p["b"] - OPTIMUM["b"]) / 2) ** 2)
+
+
+def test_finds_the_optimum_of_a_known_function(tmp_path):
+    rows = bo.optimise(quadratic, BOUNDS, iterations=16, initial=4, history=tmp_path / "h.parquet", seed=1)
+    assert [r["phase"] for r in rows] == ["initial"] * 4 + ["ei"] * 12
+    found = bo.best(rows, list(BOUNDS))
+    assert abs(found["a"] - OPTIMUM["a"]) < 0.5 and abs(found["b"] - OPTIMUM["b"]) < 0.1
+    best = [r["best_so_far"] for r in rows]
+    assert best == sorted(best) and best[-1] > best[3]  # EI improved on the initial points
+    assert best[-1] > -5e-3
+
+
+class Stop(Exception):
+    pass
+
+
+def test_resumes_from_a_half_written_history(tmp_path):
+    full = bo.optimise(quadratic, BOUNDS, iterations=8, initial=3, history=tmp_path / "full.parquet", seed=2)
+    calls = []
+
+    def interrupted(p):
+        if len(calls) == 5:
+            raise Stop
+        calls.append(p)
+        return quadratic(p)
+
+    path = tmp_path / "h.parquet"
+    with pytest.raises(Stop):
+        bo.optimise(interrupted, BOUNDS, iterations=8, initial=3, history=path, seed=2)
+    assert len(bo.read_history(path, list(BOUNDS))) == 5  # every finished step was kept
+    resumed_calls = []
+    rows = bo.optimise(lambda p: resumed_calls.append(p) or quadratic(p), BOUNDS, iterations=8, initial=3,
+                       history=path, seed=2)
+    assert len(resumed_calls) == 3  # only the missing steps ran
+    for a, b in zip(rows, full):
+        assert [a[k] for k in ("a", "b", "objective")] == pytest.approx([b[k] for k in ("a", "b", "objective")],
+                                                                        rel=1e-6, abs=1e-9)
+
+
+def test_bad_bounds():
+    with pytest.raises(ConfigError, match="upper bound"):
+        bo.optimise(quadratic, {"a": (1.0, 1.0)}, 3, 1, "unused.parquet")
+
+
+def test_history_must_match_the_parameters(tmp_path):
+    path = tmp_path / "h.parquet"
+    bo.optimise(quadratic, BOUNDS, iterations=2, initial=2, history=path)
+    with pytest.raises(ConfigError, match="no column c"):
+        bo.optimise(quadratic, {**BOUNDS, "c": (0, 1)}, 3, 2, path)
+    assert np.isfinite(bo.read_history(path, list(BOUNDS))[0]["objective"])

@@ -1,0 +1,96 @@
+import mujoco
+import numpy as np
+import pytest
+
+from hbc.errors import ConfigError
+from hbc.exo import ExoPolicy, Exoskeleton, actuator_name
+from hbc.model import Condition, build
+
+EXO = Exoskeleton(torque_limit=40.0, kp_e=50.0, kd_e=5.0, kp_t=200.0, kd_t=20.0, w=0.25)
+
+
+@pytest.fixture(scope="module")
+def exo_model():
+    model, profile, _ = build("myofullbody", condition=Condition("exo", {}, None, EXO))
+    return model, profile
+
+
+def test_actuators_at_both_hip_flexion_joints(exo_model):
+    model, profile = exo_model
+    for side in ("left", "right"):
+        a = model.actuator(actuator_name(side))
+        assert a.trntype[0] == mujoco.mjtTrn.mjTRN_JOINT
+        assert model.joint(int(a.trnid[0])).name == profile.raw["hip_flexion"][side]
+        np.testing.assert_array_equal(a.ctrlrange, [-40.0, 40.0])
+        np.testing.assert_array_equal(a.forcerange, [-40.0, 40.0])
+        assert a.gear[0] == 1.0 and a.dyntype[0] == mujoco.mjtDyn.mjDYN_NONE
+    # the muscles are untouched: still every muscle of the plain model
+    plain, _, _ = build("myofullbody")
+    assert model.nu == plain.nu + 2
+    assert (model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE).sum() == plain.nu
+
+
+def _rot(axis, angle):
+    q = np.zeros(4)
+    mujoco.mju_axisAngle2Quat(q, np.asarray(axis, float), angle)
+    m = np.zeros(9)
+    mujoco.mju_quat2Mat(m, q)
+    return m.reshape(3, 3)
+
+
+def test_policy_torque_on_hand_made_states(exo_model):
+    model, profile = exo_model
+    pol = ExoPolicy(model, profile, EXO)
+    d = mujoco.MjData(model)
+    d.qpos[:] = profile.q_ref
+    mujoco.mj_kinematics(model, d)
+    r0 = d.xmat[profile.pelvis].reshape(3, 3)
+    tilt = 0.1
+    xmat = (_rot(pol.left, tilt) @ r0).reshape(1, 9)  # pitched forward by 0.1 rad
+    np.testing.assert_allclose(pol.tilt(r0.reshape(1, 9)), [0.0], atol=1e-9)
+    np.testing.assert_allclose(pol.tilt(xmat), [tilt], atol=1e-9)
+
+    qpos, qvel = profile.q_ref.copy(), np.zeros(model.nv)
+    qpos[pol.qadr] = [0.2, 0.1]
+    qvel[pol.dadr] = [1.0, -2.0]
+    angvel = 0.5 * pol.left  # tipping forward at 0.5 rad/s
+    hip_target, tilt_target = np.array([[0.3, 0.3]]), np.array([0.02])
+    tau = pol.torque(qpos, qvel, xmat, angvel, hip_target, tilt_target)[0]
+    joint = 50.0 * (np.array([0.3, 0.3]) - [0.2, 0.1]) - 5.0 * np.array([1.0, -2.0])
+    posture = 200.0 * (0.02 - tilt) - 20.0 * 0.5
+    np.testing.assert_allclose(tau, 0.75 * joint + 0.25 * posture, rtol=1e-9)
+    assert tau[0] < 0  # a forward tilt is met by hip extension
+
+    big = pol.torque(qpos, qvel, xmat, angvel, np.array([[2.0, -2.0]]), tilt_target)[0]
+    np.testing.assert_array_equal(big, [40.0, -40.0])
+
+
+def test_hip_targets_come_from_the_planned_joints(exo_model):
+    model, profile = exo_model
+    pol = ExoPolicy(model, profile, EXO)
+    z = np.tile(profile.q_ref[profile.planned_qpos], (3, 1))
+    z[:, pol.z_col] = [[0.1, 0.2], [0.3, 0.4], [0.5, 0.6]]
+    np.testing.assert_array_equal(pol.hip_targets(z), [[0.1, 0.2], [0.3, 0.4], [0.5, 0.6]])
+
+
+def test_spec_errors():
+    with pytest.raises(ConfigError, match="conditions.e.exo.w"):
+        Exoskeleton.from_spec("conditions.e.exo", {"w": 1.5})
+    with pytest.raises(ConfigError, match="unknown config key conditions.e.exo.kp"):
+        Exoskeleton.from_spec("conditions.e.exo", {"kp": 1})
+    assert Exoskeleton.from_spec("x", {"kp_e": 10}).kp_e == 10.0
+
+
+def test_ms_human_700_with_the_exoskeleton(ms_human_path):
+    if ms_human_path is None:
+        pytest.skip("MS-Human-700 not found (../shared/models/ms-human-700 or HBC_MS_HUMAN_700)")
+    from hbc.config import effective_config
+    from hbc.trial import run_trial
+
+    model, profile, _ = build("ms-human-700", ms_human_path, Condition("exo", {}, None, EXO))
+    config = effective_config(profile.raw.get("settings"),
+                              {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}})
+    result = run_trial(model, profile, config, 1, 0.04, exo=EXO)
+    torque = np.array(result.frames.exo_torque)
+    assert torque.shape == (len(result.frames.time), 2) and np.abs(torque).max() > 0
+    assert np.abs(torque).max() <= 40.0

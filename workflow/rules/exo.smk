@@ -1,0 +1,56 @@
+rule tune_exo:
+    output:
+        history="results/exo/bo_history.parquet",
+        best="results/exo/best_gains.json",
+    log:
+        "results/logs/tune_exo.log",
+    conda:
+        "../../envs/hbc.yaml"
+    threads: EXO["tuning"]["workers"]
+    params:
+        model=config["model"],
+        model_path=config.get("model_path"),
+        tuning=exo_tuning_params,
+        settings=json.dumps(config.get("settings", {}), sort_keys=True),
+    script:
+        "../scripts/tune_exo.py"
+
+
+rule exo_bo_figure:
+    input:
+        history=rules.tune_exo.output.history,
+    output:
+        png="results/figures/exo_bo.png",
+        pdf="results/figures/exo_bo.pdf",
+    log:
+        "results/logs/exo_bo_figure.log",
+    conda:
+        "../../envs/hbc.yaml"
+    script:
+        "../scripts/exo_bo_figure.py"
+
+
+rule push_test:
+    input:
+        trials=push_test_files("trials"),
+        frames=push_test_files("frames"),
+        muscles_sql="workflow/sql/push_muscles.sql",
+        outcomes_sql="workflow/sql/push_outcomes.sql",
+    output:
+        success_png="results/figures/push_success.png",
+        success_pdf="results/figures/push_success.pdf",
+        success="results/figures/push_success.csv",
+        glutei_png="results/figures/push_glutei.png",
+        glutei_pdf="results/figures/push_glutei.pdf",
+        glutei="results/figures/push_glutei.csv",
+    log:
+        "results/logs/push_test.log",
+    conda:
+        "../../envs/hbc.yaml"
+    params:
+        without=EXO["push_test"]["without"],
+        with_exo=EXO["push_test"]["with"],
+        model=config["model"],
+        settle=ANALYSIS["settle_time"],
+    script:
+        "../scripts/push_test.py"

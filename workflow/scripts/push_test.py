@@ -1,0 +1,28 @@
+"""Push test: success rate and gluteal activation with and without the exoskeleton."""
+
+import polars as pl
+
+from hbc import analysis, database, figures
+from hbc.profile import load_profile_file
+from hbc.records import file_metadata, write_frame_atomic
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+names = {"without": p.without, "with_exo": p.with_exo}
+con = database.connect(i.trials, i.frames)
+outcomes = database.run_sql_file(con, i.outcomes_sql, names).to_dicts()
+success = [
+    {"condition": r["condition"], "trials": r["trials"], "stood": r["stood"], **analysis.wilson(r["stood"], r["trials"])}
+    for r in sorted(outcomes, key=lambda r: r["condition"] != p.without)
+]
+write_frame_atomic(pl.DataFrame(success), o.success)
+figures.save(figures.success_rates(success), o.success_png, o.success_pdf)
+
+profile = load_profile_file(p.model)
+glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]
+cols, within = analysis.muscle_selection(
+    file_metadata(i.frames[0])["muscles"], profile["muscles"], {g: [(g, "left"), (g, "right")] for g in glutei}
+)
+rows = database.run_sql_file(con, i.muscles_sql, {**names, "columns": cols, "settle": p.settle})
+table = analysis.per_trial_muscle_means(rows, within, "activation")
+write_frame_atomic(pl.DataFrame(table, schema_overrides={"mean": pl.Float64}), o.glutei)
+figures.save(figures.muscle_activation_bars(table, [p.without, p.with_exo], glutei), o.glutei_png, o.glutei_pdf)
