@@ -33,3 +33,17 @@ def test_any_muscle_list_works_and_unknown_names_fail():
         build("myofullbody", condition=Condition("x", {"tail_r": 0.5}))
     with pytest.raises(HbcError, match="unknown condition 'zombie'"):
         condition_by_name("zombie")
+
+
+def test_a_relative_model_path_with_dotdot_loads(ms_human_path, tmp_path, monkeypatch):
+    # MuJoCo resolved the meshes of "../x/model.xml" wrongly; the path is made absolute first
+    if ms_human_path is None:
+        pytest.skip("MS-Human-700 not found")
+    import os
+
+    from hbc.model import load_model
+
+    monkeypatch.chdir(tmp_path)
+    rel = os.path.relpath(ms_human_path, tmp_path)
+    assert rel.startswith("..")
+    assert load_model("ms-human-700", rel).nu == 700

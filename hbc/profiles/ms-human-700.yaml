@@ -6,6 +6,7 @@ forward: [1, 0, 0]              # the body faces +x
 settings:                       # this model's own defaults (a user's --config/--set wins)
   planner:
     rollout_timestep: 0.002     # its own timestep: rollouts at 4 ms mispredict and it falls within 1 s
+    particles: 24               # with 12 it stood 16 of 20 seeded 5 s trials, with 24 (docs/status.md)
 bodies:
   head: head_neck
   pelvis: pelvis

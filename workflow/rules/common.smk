@@ -15,6 +15,11 @@ min_version("9.0")
 SHARDS = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
 CONDITIONS = list(config["conditions"])
 ANALYSIS = config["analysis"]
+# quiet standing statistics (balance region, muscle activity) leave pushed conditions out
+QUIET = sorted(
+    ANALYSIS.get("quiet_conditions")
+    or [c for c, spec in config["conditions"].items() if not spec.get("push")]
+)
 # the condition others are drawn against (the healthy contour, the first CoM paths)
 REFERENCE = ANALYSIS.get("reference_condition") or (
     "healthy" if "healthy" in CONDITIONS else CONDITIONS[0]

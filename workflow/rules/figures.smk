@@ -34,6 +34,7 @@ rule balance_region:
     params:
         reference=REFERENCE,
         settle=ANALYSIS["settle_time"],
+        conditions=QUIET,
         mass=ANALYSIS["balance_region_mass"],
         bin=ANALYSIS["balance_region_bin"],
         model=config["model"],
@@ -74,6 +75,7 @@ rule rectus_femoris:
         "../../envs/hbc.yaml"
     params:
         settle=ANALYSIS["settle_time"],
+        conditions=QUIET,
         model=config["model"],
     script:
         "../scripts/rectus_femoris.py"
@@ -94,6 +96,7 @@ rule emg:
         "../../envs/hbc.yaml"
     params:
         settle=ANALYSIS["settle_time"],
+        conditions=QUIET,
         model=config["model"],
     script:
         "../scripts/emg.py"

@@ -112,6 +112,10 @@ properties:
       reference_condition:
         type: string
         description: the condition others are compared with (default healthy, else the first)
+      quiet_conditions:
+        type: array
+        items: {type: string}
+        description: conditions of the balance region and muscle figures (default those without pushes)
       settle_time:
         type: number
         minimum: 0

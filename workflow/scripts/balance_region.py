@@ -8,7 +8,7 @@ from hbc.records import file_metadata, write_frame_atomic
 i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
 forward = file_metadata(i.frames[0])["forward"]
 con = database.connect(i.trials, i.frames)
-rows = database.run_sql_file(con, i.sql, {"settle": p.settle})
+rows = database.run_sql_file(con, i.sql, {"settle": p.settle, "conditions": list(p.conditions)})
 regions, table = analysis.balance_regions(rows, forward, p.mass, p.bin)
 write_frame_atomic(pl.DataFrame(table), o.table)
 grid = [

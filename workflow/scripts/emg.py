@@ -12,7 +12,8 @@ muscles = file_metadata(i.frames[0])["muscles"]
 wanted = {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]}
 cols, within = analysis.muscle_selection(muscles, profile["muscles"], wanted)
 con = database.connect(i.trials, i.frames)
-summary = analysis.emg_summary(database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle}), within)
+rows = database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle, "conditions": list(p.conditions)})
+summary = analysis.emg_summary(rows, within)
 reference = pl.read_csv(i.reference).to_dicts()
 write_frame_atomic(pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}), o.data)
 figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), o.png, o.pdf)

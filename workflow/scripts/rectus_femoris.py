@@ -13,7 +13,7 @@ cols, within = analysis.muscle_selection(
     muscles, groups, {"left": [("rectus_femoris", "left")], "right": [("rectus_femoris", "right")]}
 )
 con = database.connect(i.trials, i.frames)
-rows = database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle})
+rows = database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle, "conditions": list(p.conditions)})
 table = [
     {"condition": r["condition"], "trial_id": r["trial_id"], "side": r["name"], "mean_force": r["mean"]}
     for r in analysis.per_trial_muscle_means(rows, within, "force")
