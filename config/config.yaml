@@ -25,8 +25,8 @@ conditions:
     muscle_force_scale: {rectus_femoris.left: 0.3}
   pushed:
     # healthy, pushed at the pelvis three times in seeded horizontal directions, so that
-    # a small study has falls for the contact-site figure (measured on MyoFullBody:
-    # 80 N for 0.2 s left 2 of 2 standing, 150 N felled 2 of 2)
+    # a small study has falls for the contact-site figure (measured on MyoFullBody, 0.2 s
+    # pushes: at 80 N seeds 1 and 2 stood; 150 N and 250 N felled them at the first push)
     trials: 4
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
   # the push test: the same seeds and pushes without and with the hip exoskeleton

@@ -41,11 +41,11 @@ def com_trajectories(paths: list[dict]):
         ax.text(0.5, 0.5, "no trials", ha="center", va="center")
         ax.axis("off")
         return fig
-    fig, axes = plt.subplots(1, len(paths), figsize=(3.4 * len(paths), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(paths), figsize=(4.2 * len(paths), 4.4), squeeze=False)
     for ax, p in zip(axes[0], paths):
         _polygon(ax, p["polygon"], color="k", lw=1, label="initial support polygon")
         sc = ax.scatter(p["com"][:, 1], p["com"][:, 0], c=p["time"], s=2, cmap="viridis")
-        ax.set_title(p["label"], fontsize=9)
+        ax.set_title(p["label"], fontsize=8)
         _body_axes(ax)
     fig.colorbar(sc, ax=axes[0].tolist(), label="time (s)", shrink=0.8)
     axes[0][0].legend(loc="lower left", fontsize=7)

@@ -164,6 +164,9 @@ def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
     ("model: robot-dog", "unknown model or profile 'robot-dog'"),
     ("settings: {planner: {particles: 0}}", "planner.particles=0"),
     ("conditions: {injured: {trials: 1, muscle_force_scale: {quads.left: 0.5}}}", "no muscle group 'quads.left'"),
+    ("analysis: {quiet_conditions: [nope]}", "no condition named 'nope'"),
+    ("conditions: {exo_on: {trials: 1, exo: {kp: 3}}}", "unknown config key conditions.exo_on.exo.kp"),
+    ("conditions: {pushed: {trials: 1, push: {times: [1], force: 10}}}", "duration"),
 ])
 def test_bad_config_fails_before_any_job(study, tmp_path, bad, message):
     extra = tmp_path / "bad.yaml"

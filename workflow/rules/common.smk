@@ -24,9 +24,8 @@ QUIET = sorted(
 REFERENCE = ANALYSIS.get("reference_condition") or (
     "healthy" if "healthy" in CONDITIONS else CONDITIONS[0]
 )
-EXO = config.get(
-    "exoskeleton"
-)  # the hip exoskeleton, its tuning and push test (optional)
+# the hip exoskeleton, its tuning and push test (optional)
+EXO = config.get("exoskeleton")
 
 
 def condition_settings(condition):
@@ -43,6 +42,9 @@ def check_study():
             raise HbcError(
                 f"analysis.reference_condition: no condition named {REFERENCE!r}"
             )
+        for c in QUIET:
+            if c not in CONDITIONS:
+                raise HbcError(f"analysis.quiet_conditions: no condition named {c!r}")
         raw = load_profile_file(config["model"])
         model_xml_path(raw, config.get("model_path"))
         groups = raw["muscles"]
