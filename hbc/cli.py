@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 
 import yaml
@@ -57,6 +58,21 @@ def parser() -> argparse.ArgumentParser:
     return ap
 
 
+class _DeferredInterrupt:
+    """Ctrl-C asks the trial to stop at its next step; a second Ctrl-C stops at once."""
+
+    def __init__(self):
+        self.requested = False
+
+    def __call__(self, signum, frame):
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    def __bool__(self):
+        return self.requested
+
+
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
@@ -74,8 +90,15 @@ def main(argv=None) -> int:
             from .model import condition_by_name
             from .simulate import simulate
 
-            row = simulate(args.model, condition_by_name(args.condition), args.seed, args.duration, values,
-                           args.out, args.model_path, args.profile, show_progress=not args.quiet)
+            interrupt, previous = _DeferredInterrupt(), signal.getsignal(signal.SIGINT)
+            if previous is signal.default_int_handler:
+                signal.signal(signal.SIGINT, interrupt)
+            try:
+                row = simulate(args.model, condition_by_name(args.condition), args.seed, args.duration, values,
+                               args.out, args.model_path, args.profile, show_progress=not args.quiet,
+                               stop_requested=interrupt.__bool__)
+            finally:
+                signal.signal(signal.SIGINT, previous)
             print(f"{row['trial_id']}: {row['outcome']}"
                   + (f", fall onset {row['fall_onset_time']:.3f} s" if row["fall_onset_time"] is not None else "")
                   + f" ({row['wall_time']:.1f} s wall) -> {args.out}")

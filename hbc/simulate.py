@@ -78,14 +78,16 @@ def frame_metadata(model, profile) -> dict:
 
 
 def simulate(model_name: str, condition: Condition, seed: int, duration: float, values: dict | None,
-             out: str | Path, model_path=None, profile_path=None, show_progress: bool = True) -> dict:
+             out: str | Path, model_path=None, profile_path=None, show_progress: bool = True,
+             stop_requested=None) -> dict:
     """values: settings as a mapping (config file and --set); the profile's settings fill in."""
     if duration <= 0:
         raise HbcError(f"bad value --duration {duration}: must be > 0")
     model, profile, applied = build(model_name, model_path, condition, profile_path)
     config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
-    result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo)
+    result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo,
+                       stop_requested=stop_requested)
     row = summarise(result, profile.name, condition, applied, seed, duration, config)
     meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist()}
     frames = records.with_metadata(records.frames_table(row["trial_id"], result.frames), meta)

@@ -130,7 +130,9 @@ def push_body(model: mujoco.MjModel, profile: Profile, name: str) -> int:
 
 def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
               progress: Callable | None = None, push: Push | None = None,
-              exo: Exoskeleton | None = None) -> TrialResult:
+              exo: Exoskeleton | None = None, stop_requested: Callable[[], bool] | None = None) -> TrialResult:
+    """stop_requested: polled every step; when it says so the trial raises KeyboardInterrupt
+    there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo)."""
     start_wall = time.perf_counter()
     rng = np.random.default_rng(seed)
     pushes = push.schedule(seed) if push else []
@@ -230,6 +232,8 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
 
     step = 0
     for step in range(nsteps):
+        if stop_requested is not None and stop_requested():
+            raise KeyboardInterrupt
         if pushes:
             force = sum((f for t0, t1, f in pushes if t0 <= data.time < t1), np.zeros(3))
             data.xfrc_applied[pushed, :3] = force
