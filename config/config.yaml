@@ -30,14 +30,15 @@ conditions:
     trials: 4
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
   # the push test: the same seeds and pushes without and with the hip exoskeleton
+  # (90 N: at 120 N all 4 fell with and without it)
   exo_off:
     trials: 4
     seed_key: push_test
-    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+    push: {times: [1.0, 2.0, 3.0], force: 90.0, duration: 0.2, body: pelvis}
   exo_on:
     trials: 4
     seed_key: push_test
-    push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
+    push: {times: [1.0, 2.0, 3.0], force: 90.0, duration: 0.2, body: pelvis}
     exo: optimised            # the device below with the gains Bayesian optimisation found
 
 # The hip exoskeleton (torque motors at both hip-flexion joints, hbc/exo.py), the search
@@ -53,7 +54,7 @@ exoskeleton:
     duration: 3.0
     seed: 0
     workers: 2              # trials run in parallel within one tuning job
-    push: {times: [1.0, 2.0], force: 120.0, duration: 0.2, body: pelvis}
+    push: {times: [1.0, 2.0], force: 90.0, duration: 0.2, body: pelvis}
   push_test: {without: exo_off, with: exo_on}
 
 analysis:
