@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 import sys
 from concurrent.futures import ProcessPoolExecutor
 
@@ -25,20 +24,18 @@ from .trial import run_trial
 
 
 @functools.lru_cache(maxsize=2)
-def _built(model_name: str, model_path, exo_json: str, push_json: str):
-    exo = Exoskeleton(**json.loads(exo_json))
-    push = Push(**json.loads(push_json)) if push_json != "null" else None
-    cond = Condition("exo_tuning", {}, push, exo)
-    return build(model_name, model_path, cond), cond
+def _built(model_name: str, model_path, torque_limit: float):
+    """The model with the exoskeleton's actuators: only the torque limit shapes it, so one
+    build serves every candidate's gains."""
+    return build(model_name, model_path, Condition("exo_tuning", {}, None, Exoskeleton(torque_limit=torque_limit)))
 
 
 def cumulative_cost(model_name: str, model_path, exo: Exoskeleton, push: Push | None, seed: int,
                     duration: float, values: dict | None) -> float:
-    push_json = json.dumps(dataclasses.asdict(push)) if push else "null"
-    (model, profile, _), cond = _built(model_name, model_path, json.dumps(dataclasses.asdict(exo)), push_json)
+    model, profile, _ = _built(model_name, model_path, exo.torque_limit)
     config = effective_config(profile.raw.get("settings"),
                               merged(values, {"stop_after_fall": -1.0, "planner": {"threads": 1}}))
-    result = run_trial(model, profile, config, seed, duration, push=cond.push, exo=cond.exo)
+    result = run_trial(model, profile, config, seed, duration, push=push, exo=exo)
     cost = np.asarray(result.frames.cost, float)
     if result.diverged or not np.isfinite(cost).all():
         return float("inf")

@@ -133,10 +133,12 @@ def file_metadata(path: str | os.PathLike) -> dict[str, object]:
         schema = pq.read_schema(path)
     except (pa.ArrowInvalid, OSError) as e:
         raise HbcError(f"unreadable Parquet file {path}: {str(e).splitlines()[0]}") from None
-    meta = schema.metadata or {}
-    return {k.decode()[4:]: json.loads(v) for k, v in meta.items() if k.startswith(b"hbc.")}
+    return _decode(schema.metadata)
 
 
 def metadata(table: pa.Table) -> dict[str, object]:
-    meta = table.schema.metadata or {}
-    return {k.decode()[4:]: json.loads(v) for k, v in meta.items() if k.startswith(b"hbc.")}
+    return _decode(table.schema.metadata)
+
+
+def _decode(meta: dict | None) -> dict[str, object]:
+    return {k.decode()[4:]: json.loads(v) for k, v in (meta or {}).items() if k.startswith(b"hbc.")}

@@ -1,5 +1,7 @@
 """The Snakemake workflow on config/tiny.yaml: a real run, then dry runs after edits."""
 
+import contextlib
+import copy
 import json
 import os
 import re
@@ -45,11 +47,19 @@ def planned_jobs(workdir) -> list[tuple[str, dict]]:
     return jobs
 
 
-def edit_config(workdir, change):
+@contextlib.contextmanager
+def edited_config(workdir, change):
+    """config/tiny.yaml with change(cfg) applied; afterwards the original values, dumped
+    again (keys sorted, so the restore also checks that key order reruns nothing)."""
     path = workdir / "config" / "tiny.yaml"
-    cfg = yaml.safe_load(path.read_text())
+    original = yaml.safe_load(path.read_text())
+    cfg = copy.deepcopy(original)
     change(cfg)
     path.write_text(yaml.safe_dump(cfg))
+    try:
+        yield
+    finally:
+        path.write_text(yaml.safe_dump(original))
 
 
 @pytest.fixture(scope="module")
@@ -118,43 +128,32 @@ def test_nothing_to_do_after_a_run(study):
 
 
 def test_editing_one_condition_reruns_only_its_shards(study):
-    edit_config(study, lambda c: c["conditions"]["injured"]["muscle_force_scale"].update({"rectus_femoris.left": 0.5}))
-    try:
+    factor = {"rectus_femoris.left": 0.5}
+    with edited_config(study, lambda c: c["conditions"]["injured"]["muscle_force_scale"].update(factor)):
         jobs = planned_jobs(study)
-    finally:
-        edit_config(study, lambda c: c["conditions"]["injured"]["muscle_force_scale"].update({"rectus_femoris.left": 0.3}))
     shards = [w for rule, w in jobs if rule == "simulate_shard"]
     assert shards == [{"condition": "injured", "shard": "0"}]
     assert {rule for rule, _ in jobs} == ANALYSIS_RULES | {"simulate_shard"}
 
 
 def test_adding_trials_adds_shards_only(study):
-    edit_config(study, lambda c: c["conditions"]["healthy"].update(trials=3))
-    try:
+    with edited_config(study, lambda c: c["conditions"]["healthy"].update(trials=3)):
         jobs = planned_jobs(study)
-    finally:
-        edit_config(study, lambda c: c["conditions"]["healthy"].update(trials=2))
     assert [w for rule, w in jobs if rule == "simulate_shard"] == [{"condition": "healthy", "shard": "2"}]
     assert planned_jobs(study) == []  # back to the original config: nothing to redo
 
 
 def test_a_study_setting_reruns_every_shard(study):
-    edit_config(study, lambda c: c["settings"]["planner"].update(particles=5))
-    try:
+    with edited_config(study, lambda c: c["settings"]["planner"].update(particles=5)):
         jobs = planned_jobs(study)
-    finally:
-        edit_config(study, lambda c: c["settings"]["planner"].update(particles=4))
     assert sorted((w["condition"], w["shard"]) for r, w in jobs if r == "simulate_shard") == [
         ("exo_off", "0"), ("exo_on", "0"), ("healthy", "0"), ("healthy", "1"), ("injured", "0")]
     assert "tune_exo" in {r for r, _ in jobs}  # the tuning trials use the same settings
 
 
 def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
-    edit_config(study, lambda c: c["exoskeleton"]["bounds"].update(kp_e=[0, 150]))
-    try:
+    with edited_config(study, lambda c: c["exoskeleton"]["bounds"].update(kp_e=[0, 150])):
         jobs = planned_jobs(study)
-    finally:
-        edit_config(study, lambda c: c["exoskeleton"]["bounds"].update(kp_e=[0, 200]))
     assert [w for r, w in jobs if r == "simulate_shard"] == [{"condition": "exo_on", "shard": "0"}]
     assert {"tune_exo", "exo_bo_figure", "push_test"} <= {r for r, _ in jobs}
 
