@@ -1,12 +1,14 @@
 # hbc study workflow: seeded HBC trials in shards, events, figures and a DuckDB database.
-# snakemake --cores 2                      the default study (config/config.yaml)
-# snakemake --cores 16 --replace-workflow-config --configfile config/paper.yaml
+# snakemake --cores 2                                the default study (config/config.yaml)
+# snakemake --cores 16 --config study=config/paper.yaml   another study, in place of the default
+# (--configfile FILE merges FILE over the study; `study=` replaces it, on a cluster too:
+# Snakemake does not hand --replace-workflow-config on to cluster jobs)
 
 
 from snakemake.utils import validate
 
 
-configfile: "config/config.yaml"
+configfile: config.get("study", "config/config.yaml")
 
 
 validate(config, "workflow/schemas/config.schema.yaml")

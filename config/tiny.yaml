@@ -1,5 +1,5 @@
 # A tiny study for tests and a quick look at the workflow (about a minute on 2 cores):
-# snakemake --cores 2 --replace-workflow-config --configfile config/tiny.yaml
+# snakemake --cores 2 --config study=config/tiny.yaml
 model: myofullbody
 model_path: null
 base_seed: 1

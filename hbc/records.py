@@ -3,6 +3,7 @@ Files are written under a temporary name and renamed, so an interrupted run leav
 
 from __future__ import annotations
 
+import glob
 import json
 import os
 import tempfile
@@ -93,9 +94,12 @@ def with_metadata(table: pa.Table, meta: dict[str, object]) -> pa.Table:
 
 
 def atomic_write(path: str | os.PathLike, write) -> None:
-    """write(tmp_path) to a temporary file beside path, then rename it to path."""
+    """write(tmp_path) to a temporary file beside path, then rename it to path. Temporary
+    files of the same path left by a killed writer are removed first."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    for stale in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+        stale.unlink(missing_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:

@@ -1,3 +1,5 @@
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -94,3 +96,35 @@ def test_ms_human_700_with_the_exoskeleton(ms_human_path):
     torque = np.array(result.frames.exo_torque)
     assert torque.shape == (len(result.frames.time), 2) and np.abs(torque).max() > 0
     assert np.abs(torque).max() <= 40.0
+
+
+def test_policy_drives_the_real_pelvis_and_hips_to_their_targets():
+    """On the model itself, in the air without gravity and with the muscles' forces removed
+    (their passive pull on the pelvis would mask the device): the tilt term brings the
+    pelvis to its target tilt either way, and the joint term the hips to theirs."""
+    model, profile, _ = build("myofullbody", condition=Condition("exo", {}, None, EXO))
+    model.opt.gravity[:] = 0
+    muscles = model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE
+    model.actuator_gainprm[muscles, 2] = 1e-9
+    model.actuator_biasprm[muscles, 2] = 1e-9
+
+    def settle(exo, hip_target, tilt_target, steps=400):
+        pol = ExoPolicy(model, profile, exo)
+        d = mujoco.MjData(model)
+        d.qpos[:] = profile.q_ref
+        d.qpos[2] += 1.0
+        mujoco.mj_forward(model, d)
+        for _ in range(steps):
+            d.ctrl[pol.ids] = pol.torque(d.qpos, d.qvel, d.xmat[profile.pelvis].reshape(1, 9),
+                                         d.cvel[profile.pelvis, :3], hip_target, tilt_target)[0]
+            mujoco.mj_step(model, d)
+        return pol.tilt(d.xmat[profile.pelvis].reshape(1, 9))[0], d.qpos[pol.qadr]
+
+    tilt_only = dataclasses.replace(EXO, w=1.0)
+    for target in (0.15, -0.15):
+        tilt, _ = settle(tilt_only, np.zeros((1, 2)), np.array([target]))
+        assert abs(tilt - target) < 0.01, (target, tilt)
+    joint_only = dataclasses.replace(EXO, w=0.0, kd_e=20.0)
+    hips = ExoPolicy(model, profile, EXO).q_ref_hip + 0.3
+    _, q = settle(joint_only, hips[None], np.zeros(1), steps=1500)
+    np.testing.assert_allclose(q, hips, atol=0.03)

@@ -5,32 +5,21 @@ import copy
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import duckdb
 import pyarrow.parquet as pq
 import pytest
 import yaml
+from workflow_util import ROOT, SNAKEMAKE, snakemake
 
 from hbc.study import trial_seed
 
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
            "push_success", "push_glutei"]
 ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites",
                   "rectus_femoris", "emg"}
-
-
-def snakemake(workdir, *args, check=True):
-    r = subprocess.run([*SNAKEMAKE, "--replace-workflow-config", "--configfile", "config/tiny.yaml", *args], cwd=workdir,
-                       capture_output=True, text=True, timeout=600)
-    if check and r.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
-    return r
 
 
 def planned_jobs(workdir) -> list[tuple[str, dict]]:
@@ -60,16 +49,6 @@ def edited_config(workdir, change):
         yield
     finally:
         path.write_text(yaml.safe_dump(original))
-
-
-@pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    wd = tmp_path_factory.mktemp("study")
-    for name in ("Snakefile", "workflow", "config", "data", "envs"):
-        src = ROOT / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, wd / name)
-    snakemake(wd, "--cores", "2")
-    return wd
 
 
 def test_tiny_study_writes_every_output(study):
@@ -170,7 +149,7 @@ def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
 def test_bad_config_fails_before_any_job(study, tmp_path, bad, message):
     extra = tmp_path / "bad.yaml"
     extra.write_text(bad + "\n")
-    r = snakemake(study, "-n", "--configfile", "config/tiny.yaml", str(extra), check=False)
+    r = snakemake(study, "-n", "--configfile", str(extra), check=False)
     assert r.returncode != 0
     assert message in r.stdout + r.stderr
 
@@ -181,3 +160,20 @@ def test_lint_and_format():
     files = [str(ROOT / "Snakefile"), *map(str, (ROOT / "workflow/rules").glob("*.smk"))]
     r = subprocess.run([sys.executable, "-m", "snakefmt", "--check", *files], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+def test_jobs_ask_for_what_hbc_resources_computes(tmp_path):
+    from workflow_util import copy_workflow
+
+    from hbc import resources
+    from hbc.config import effective_config
+
+    wd = copy_workflow(tmp_path / "wf")
+    out = snakemake(wd, "-n", "--forceall").stdout
+    blocks = {m.group(1): m.group(0) for m in re.finditer(r"rule (\w+):\n(?:    .*\n)+", out)}
+    cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
+    settings = effective_config(None, cfg["settings"])
+    shard = re.search(r"runtime=(\d+), mem_mb=(\d+)", blocks["simulate_shard"])
+    assert int(shard.group(1)) == resources.runtime_minutes("myofullbody", settings, cfg["duration"])
+    assert int(shard.group(2)) == resources.memory_mb("myofullbody", cfg["duration"])
+    assert re.search(r"mem_mb=\d+.*runtime=\d+|runtime=\d+.*mem_mb=\d+", blocks["events"])

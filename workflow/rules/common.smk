@@ -6,6 +6,7 @@ from hbc.config import effective_config, merged
 from hbc.errors import HbcError
 from hbc.model import model_xml_path
 from hbc.profile import load_profile_file
+from hbc import resources
 from snakemake.exceptions import WorkflowError
 from hbc.study import condition_from_spec, shard_plan, trial_seed
 
@@ -143,3 +144,61 @@ def exo_outputs():
     if not EXO:
         return []
     return [rules.exo_bo_figure.output, rules.push_test.output]
+
+
+# cluster requests (cores, memory, minutes), scaled from measured figures (hbc/resources.py);
+# a retried job asks for more time and memory on each attempt
+PROFILE = load_profile_file(config["model"])
+MODEL_NAME = PROFILE.get("name", config["model"])
+
+
+def planner_config(condition=None):
+    values = condition_settings(condition) if condition else config.get("settings")
+    return effective_config(PROFILE.get("settings"), values)
+
+
+def shard_sim_seconds(wildcards):
+    return len(shard_seeds(wildcards)) * config["duration"]
+
+
+def shard_runtime(wildcards, attempt):
+    cfg = planner_config(wildcards.condition)
+    cores = config.get("threads_per_trial", 1)
+    return attempt * resources.runtime_minutes(
+        MODEL_NAME, cfg, shard_sim_seconds(wildcards), cores
+    )
+
+
+def shard_mem_mb(wildcards, attempt):
+    return attempt * resources.memory_mb(MODEL_NAME, shard_sim_seconds(wildcards))
+
+
+def tuning_parallel():
+    return min(EXO["tuning"]["workers"], EXO["tuning"]["trials"])
+
+
+def tuning_runtime(wildcards, attempt):
+    t = EXO["tuning"]
+    sim_seconds = t["iterations"] * t["trials"] * t["duration"]
+    return attempt * resources.runtime_minutes(
+        MODEL_NAME, planner_config(), sim_seconds / tuning_parallel()
+    )
+
+
+def tuning_mem_mb(wildcards, attempt):
+    held = EXO["tuning"]["duration"] * tuning_parallel()
+    return attempt * resources.memory_mb(
+        MODEL_NAME, held, processes=1 + tuning_parallel()
+    )
+
+
+# every analysis rule reads the whole study's frames
+STUDY_SIM_SECONDS = config["duration"] * sum(len(s["seeds"]) for s in SHARDS.values())
+
+
+def analysis_mem_mb(wildcards, attempt):
+    return attempt * resources.analysis_memory_mb(STUDY_SIM_SECONDS)
+
+
+def analysis_runtime(wildcards, attempt):
+    return attempt * resources.analysis_runtime_minutes(STUDY_SIM_SECONDS)

@@ -5,7 +5,12 @@ rule database:
         "results/hbc.duckdb",
     log:
         "results/logs/database.log",
+    benchmark:
+        "results/benchmarks/database.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     script:
         "../scripts/database.py"

@@ -9,7 +9,12 @@ rule events:
         summary="results/tables/fall_summary.csv",
     log:
         "results/logs/events.log",
+    benchmark:
+        "results/benchmarks/events.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     script:
         "../scripts/events.py"

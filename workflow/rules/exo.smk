@@ -4,9 +4,14 @@ rule tune_exo:
         best="results/exo/best_gains.json",
     log:
         "results/logs/tune_exo.log",
+    benchmark:
+        "results/benchmarks/tune_exo.tsv"
     conda:
         "../../envs/hbc.yaml"
     threads: EXO["tuning"]["workers"]
+    resources:
+        mem_mb=tuning_mem_mb,
+        runtime=tuning_runtime,
     params:
         model=config["model"],
         model_path=config.get("model_path"),
@@ -24,8 +29,13 @@ rule exo_bo_figure:
         pdf="results/figures/exo_bo.pdf",
     log:
         "results/logs/exo_bo_figure.log",
+    benchmark:
+        "results/benchmarks/exo_bo_figure.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     script:
         "../scripts/exo_bo_figure.py"
 
@@ -45,8 +55,13 @@ rule push_test:
         glutei="results/figures/push_glutei.csv",
     log:
         "results/logs/push_test.log",
+    benchmark:
+        "results/benchmarks/push_test.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     params:
         without=EXO["push_test"]["without"],
         with_exo=EXO["push_test"]["with"],

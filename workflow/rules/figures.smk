@@ -8,8 +8,13 @@ rule com_trajectories:
         data="results/figures/com_trajectories.parquet",
     log:
         "results/logs/com_trajectories.log",
+    benchmark:
+        "results/benchmarks/com_trajectories.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     params:
         reference=REFERENCE,
         examples=ANALYSIS["com_examples"],
@@ -29,8 +34,13 @@ rule balance_region:
         table="results/tables/balance_region.csv",
     log:
         "results/logs/balance_region.log",
+    benchmark:
+        "results/benchmarks/balance_region.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     params:
         reference=REFERENCE,
         settle=ANALYSIS["settle_time"],
@@ -53,8 +63,13 @@ rule contact_sites:
         data="results/figures/contact_sites.csv",
     log:
         "results/logs/contact_sites.log",
+    benchmark:
+        "results/benchmarks/contact_sites.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     params:
         model=config["model"],
     script:
@@ -71,8 +86,13 @@ rule rectus_femoris:
         data="results/figures/rectus_femoris.csv",
     log:
         "results/logs/rectus_femoris.log",
+    benchmark:
+        "results/benchmarks/rectus_femoris.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     params:
         settle=ANALYSIS["settle_time"],
         conditions=QUIET,
@@ -92,8 +112,13 @@ rule emg:
         data="results/figures/emg.csv",
     log:
         "results/logs/emg.log",
+    benchmark:
+        "results/benchmarks/emg.tsv"
     conda:
         "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
     params:
         settle=ANALYSIS["settle_time"],
         conditions=QUIET,

@@ -6,9 +6,14 @@ rule simulate_shard:
         frames="results/frames/condition={condition}/shard-{shard}.parquet",
     log:
         "results/logs/simulate_shard/{condition}/shard-{shard}.log",
+    benchmark:
+        "results/benchmarks/simulate_shard/{condition}/shard-{shard}.tsv"
     conda:
         "../../envs/hbc.yaml"
     threads: config.get("threads_per_trial", 1)
+    resources:
+        mem_mb=shard_mem_mb,
+        runtime=shard_runtime,
     params:
         model=config["model"],
         model_path=config.get("model_path"),

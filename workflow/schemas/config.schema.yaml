@@ -10,6 +10,9 @@ properties:
   model_path:
     type: [string, "null"]
     default: null
+  study:
+    type: string
+    description: the study's config file, read in place of config/config.yaml (--config study=FILE)
   base_seed:
     type: integer
     minimum: 0
