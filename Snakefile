@@ -19,6 +19,7 @@ include: "workflow/rules/trials.smk"
 include: "workflow/rules/events.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/database.smk"
+include: "workflow/rules/renders.smk"
 
 
 if config.get("exoskeleton"):
@@ -36,4 +37,5 @@ rule all:
         rules.rectus_femoris.output,
         rules.emg.output,
         rules.database.output,
+        rules.renders.output,
         exo_outputs(),

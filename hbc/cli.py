@@ -1,4 +1,4 @@
-"""hbc command line: `hbc simulate`, `hbc bench`, `hbc query`."""
+"""hbc command line: `hbc simulate`, `hbc bench`, `hbc query`, `hbc render`."""
 
 from __future__ import annotations
 
@@ -55,7 +55,43 @@ def parser() -> argparse.ArgumentParser:
     q.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
     q.add_argument("--csv", action="store_true", help="print CSV instead of a table")
     q.add_argument("--max-rows", type=int, default=40, help="rows shown in a table (default: 40)")
+    r = sub.add_parser("render", help="replay a recorded trial as an MP4 video or one PNG frame (headless)")
+    r.add_argument("trial", help="a trial id under --results, or an `hbc simulate` output (.parquet)")
+    r.add_argument("--out", required=True, help="fall.mp4 (every 1/fps s) or frame.png (one frame)")
+    r.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
+    r.add_argument("--model-path", help="MJCF file of the trial's model (required for ms-human-700)")
+    r.add_argument("--profile", help="the trial's profile YAML, for a model of your own")
+    r.add_argument("--fps", type=float, default=30.0)
+    r.add_argument("--time", type=float, help="for .png: the frame nearest this time (default: the last)")
+    r.add_argument("--width", type=int, default=640)
+    r.add_argument("--height", type=int, default=480)
+    r.add_argument("--muscles", choices=("none", "changed", "all"), default="none",
+                   help="tendons drawn: none (fastest), only those the condition changed (in red), or all")
     return ap
+
+
+def _render(args) -> None:
+    import os
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    try:
+        import mujoco  # noqa: F401 (loads the OpenGL backend MUJOCO_GL names)
+    except Exception as e:  # PyOpenGL fails in several ways when the library is missing
+        from .errors import no_gl_backend
+
+        raise no_gl_backend(e) from None
+    from .model import build
+    from .render import View, event_marks, load_trial, render
+
+    trial = load_trial(args.trial, args.results)
+    changes = trial.changes
+    model, profile, _ = build(trial.row["model"], args.model_path, profile_path=args.profile)
+    changed = tuple(changes.get("muscle_force_scale") or {})
+    view = View(width=args.width, height=args.height, muscles="highlighted" if args.muscles == "changed" else args.muscles,
+                highlight=changed if args.muscles != "none" else (), exo=bool(changes.get("exo")),
+                label=f"{trial.row['trial_id']}: {trial.row['outcome']}", marks=event_marks(trial.row))
+    n = render(trial, model, profile, args.out, view, fps=args.fps, at=args.time)
+    print(f"{trial.row['trial_id']}: {n} frame{'s' if n != 1 else ''} -> {args.out}")
 
 
 class _DeferredInterrupt:
@@ -84,6 +120,9 @@ def main(argv=None) -> int:
                 result.pl().write_csv(sys.stdout)
             else:
                 result.show(max_rows=args.max_rows, max_width=10_000)
+            return 0
+        if args.command == "render":
+            _render(args)
             return 0
         values = _config(args)
         if args.command == "simulate":

@@ -18,7 +18,7 @@ from hbc.study import trial_seed
 
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
            "push_success", "push_glutei"]
-ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites",
+ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders",
                   "rectus_femoris", "emg"}
 
 

@@ -29,6 +29,7 @@ groups:
   database: analysis
   exo_bo_figure: analysis
   push_test: analysis
+  renders: analysis
 group-components:
   analysis: 20                  # all analysis jobs in one SLURM job
 # one analysis slot: the jobs of the group run one after another on one core (a group's
@@ -53,6 +54,8 @@ set-resources:
   exo_bo_figure:
     analysis_slot: 1
   push_test:
+    analysis_slot: 1
+  renders:
     analysis_slot: 1
 
 # On a cluster whose partitions cap run time below what a job asks for (the paper config's

@@ -202,3 +202,38 @@ def analysis_mem_mb(wildcards, attempt):
 
 def analysis_runtime(wildcards, attempt):
     return attempt * resources.analysis_runtime_minutes(STUDY_SIM_SECONDS)
+
+
+def render_picks():
+    """Which trial each rendered picture shows, as a query over the `trials` view, and when."""
+    conditions = config["conditions"]
+    picks = {
+        "fall": {
+            "sql": "SELECT * FROM trials ORDER BY outcome = 'fell' DESC, condition = $ref DESC, trial_id LIMIT 1",
+            "params": {"ref": REFERENCE},
+            "at": "contact_time",
+        }
+    }
+    changed = [c for c, s in conditions.items() if s.get("muscle_force_scale")]
+    if changed:
+        picks["injured"] = {
+            "sql": "SELECT * FROM trials WHERE condition = $c ORDER BY trial_id LIMIT 1",
+            "params": {"c": changed[0]},
+            "muscles": True,
+            "at": None,
+        }
+    assisted = [c for c, s in conditions.items() if s.get("exo")]
+    if assisted:
+        picks["exo"] = {
+            "sql": "SELECT * FROM trials WHERE condition = $c ORDER BY trial_id LIMIT 1",
+            "params": {"c": assisted[0]},
+            "at": None,
+        }
+    return picks
+
+
+RENDER_PICKS = render_picks()
+
+
+def render_outputs():
+    return {name: f"results/figures/render_{name}.png" for name in RENDER_PICKS}

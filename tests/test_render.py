@@ -1,0 +1,61 @@
+"""`hbc render` on the tiny study's trials, headless, in a process of its own (MuJoCo picks
+its OpenGL backend when first imported)."""
+
+import os
+import subprocess
+import sys
+
+import imageio_ffmpeg
+import numpy as np
+from PIL import Image
+
+from hbc.study import trial_seed
+
+INJURED = f"myofullbody/injured/{trial_seed(1, 'injured', 0)}"  # config/tiny.yaml's base seed 1
+EXO_ON = f"myofullbody/exo_on/{trial_seed(1, 'push_test', 0)}"
+
+
+def render(study, *args, env=None):
+    return subprocess.run([sys.executable, "-m", "hbc", "render", *args, "--results", str(study / "results")],
+                          capture_output=True, text=True, env={**os.environ, **(env or {})}, timeout=300)
+
+
+def test_video_has_a_frame_every_1_over_fps_seconds(study, tmp_path):
+    out = tmp_path / "trial.mp4"
+    r = render(study, INJURED, "--out", str(out), "--fps", "100", "--width", "320",
+               "--height", "240")
+    assert r.returncode == 0, r.stderr
+    frames, _ = imageio_ffmpeg.count_frames_and_secs(str(out))
+    assert frames == 7  # 0, 0.01, ..., 0.06 s
+    assert "render 7/7 frames" in r.stderr
+    assert [p.name for p in tmp_path.iterdir()] == ["trial.mp4"]  # no temporary file left
+
+
+def test_one_frame_is_a_picture_of_the_body(study, tmp_path):
+    out = tmp_path / "frame.png"
+    r = render(study, EXO_ON, "--out", str(out), "--muscles", "all")
+    assert r.returncode == 0, r.stderr
+    img = np.asarray(Image.open(out).convert("RGB"), float)
+    assert img.shape == (480, 640, 3)
+    assert img.std() > 20  # not a blank frame
+    # the skeleton is drawn light grey-white in the middle of the frame; the floor is dark
+    middle = img[120:400, 240:400].mean(axis=2)
+    assert (middle > 180).mean() > 0.02 and (img[440:, :].mean(axis=2) < 120).mean() > 0.5
+
+
+def test_a_missing_gl_backend_and_an_unknown_trial_are_named(study, tmp_path):
+    # glx needs an X display, which a headless machine lacks
+    r = render(study, INJURED, "--out", str(tmp_path / "x.png"),
+               env={"MUJOCO_GL": "glx", "DISPLAY": ""})
+    assert r.returncode == 2
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("hbc: error: no OpenGL backend") and "libegl1" in last
+    r = render(study, "myofullbody/healthy/0", "--out", str(tmp_path / "x.png"))
+    assert r.returncode == 2 and "no trial 'myofullbody/healthy/0'" in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_workflow_renders_its_pictures(study):
+    for name in ("fall", "injured", "exo"):
+        img = np.asarray(Image.open(study / f"results/figures/render_{name}.png").convert("RGB"), float)
+        assert img.std() > 20, name
