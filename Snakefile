@@ -20,6 +20,7 @@ include: "workflow/rules/events.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/database.smk"
 include: "workflow/rules/renders.smk"
+include: "workflow/rules/baselines.smk"
 
 
 if config.get("exoskeleton"):
@@ -39,3 +40,4 @@ rule all:
         rules.database.output,
         rules.renders.output,
         exo_outputs(),
+        baseline_outputs(),

@@ -44,6 +44,13 @@ exoskeleton:
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
   push_test: {without: exo_off, with: exo_on}
 
+# standing duration against baselines, to the paper's 60 s limit
+baselines:
+  controllers: [hbc, posture, passive, sac]
+  trials: 20
+  duration: 60.0
+  sac: {timesteps: 1000000, episode_seconds: 10.0, learning_starts: 10000, seed: 0}
+
 analysis:
   settle_time: 0.5
   balance_region_mass: 0.5

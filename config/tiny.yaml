@@ -29,6 +29,12 @@ exoskeleton:
   tuning: {iterations: 3, initial: 2, trials: 2, duration: 0.04, workers: 2,
            push: {times: [0.01], force: 100.0, duration: 0.02}}
   push_test: {without: exo_off, with: exo_on}
+baselines:
+  controllers: [hbc, posture, passive, sac]
+  trials: 1
+  duration: 0.06
+  sac: {timesteps: 60, learning_starts: 20, batch_size: 16, episode_seconds: 0.05}
+
 analysis:
   settle_time: 0.0
   com_examples: 2

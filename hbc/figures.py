@@ -215,3 +215,33 @@ def muscle_activation_bars(table: list[dict], conditions: list[str], muscles: li
     ax.set_ylabel("mean activation before any fall (%)")
     ax.legend(fontsize=8)
     return fig
+
+
+def standing_durations(rows: list[dict], controllers: list[str], limit: float):
+    """rows: controller, standing_time (s) per trial; box and points per controller."""
+    fig, ax = plt.subplots(figsize=(1.2 + 1.1 * len(controllers), 3.4))
+    rng = np.random.default_rng(0)  # horizontal jitter of the points only
+    for i, c in enumerate(controllers):
+        t = np.array([r["standing_time"] for r in rows if r["controller"] == c], float)
+        if len(t):
+            ax.boxplot([t], positions=[i], widths=0.5, showfliers=False)
+            ax.scatter(i + rng.uniform(-0.12, 0.12, len(t)), t, s=14, color=CONDITION_COLOURS[i % 6], zorder=3)
+    ax.axhline(limit, color="0.6", lw=0.8, ls="--")
+    ax.set_xticks(range(len(controllers)), controllers)
+    ax.set_ylabel(f"standing duration (s, trials end at {limit:g} s)")
+    ax.set_ylim(0, limit * 1.05)
+    return fig
+
+
+def training_curve(rows: list[dict]):
+    """SAC's episodes: return and length against training steps."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(7, 2.8))
+    steps = [r["timesteps"] for r in rows]
+    a.plot(steps, [r["return"] for r in rows], lw=0.8)
+    a.set_xlabel("training steps")
+    a.set_ylabel("episode return (−cost)")
+    b.plot(steps, [r["seconds"] for r in rows], lw=0.8)
+    b.set_xlabel("training steps")
+    b.set_ylabel("episode length (s)")
+    fig.tight_layout()
+    return fig

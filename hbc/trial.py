@@ -128,25 +128,39 @@ def push_body(model: mujoco.MjModel, profile: Profile, name: str) -> int:
     return body
 
 
+def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
+    """Head height above the feet in the natural standing posture (the cost's C_H target)."""
+    ref = mujoco.MjData(model)
+    ref.qpos[:] = profile.q_ref
+    place_on_ground(model, ref, profile)
+    mujoco.mj_kinematics(model, ref)
+    ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
+    return float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())
+
+
+CONTROLS = ("hbc", "passive", "posture")
+
+
 def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
               progress: Callable | None = None, push: Push | None = None,
-              exo: Exoskeleton | None = None, stop_requested: Callable[[], bool] | None = None) -> TrialResult:
+              exo: Exoskeleton | None = None, stop_requested: Callable[[], bool] | None = None,
+              controls: str | Callable[[mujoco.MjData], np.ndarray] = "hbc") -> TrialResult:
     """stop_requested: polled every step; when it says so the trial raises KeyboardInterrupt
-    there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo)."""
+    there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo).
+    controls: "hbc" (the planner over the low-level controller), the baselines "passive" (no
+    muscle control) and "posture" (the low-level controller holding the natural posture,
+    no planner), or a policy of one's own: data -> muscle controls, called every step."""
+    if isinstance(controls, str) and controls not in CONTROLS:
+        raise HbcError(f"unknown controls {controls!r} (known: {', '.join(CONTROLS)}, or a policy)")
+    planning = controls == "hbc"
     start_wall = time.perf_counter()
     rng = np.random.default_rng(seed)
     pushes = push.schedule(seed) if push else []
     pushed = push_body(model, profile, push.body) if push else -1
     kin = PostureKinematics(model, profile)
     data = seeded_start(model, profile, rng, kin)
-    ref = mujoco.MjData(model)
-    ref.qpos[:] = profile.q_ref
-    place_on_ground(model, ref, profile)
-    mujoco.mj_kinematics(model, ref)
-    ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
-    standing_height = float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())
 
-    cost = BalanceCost(profile, config.cost, standing_height)
+    cost = BalanceCost(profile, config.cost, standing_height(model, profile))
     controller = LowLevelController(model, config.controller, model.opt.timestep)
     policy = ExoPolicy(model, profile, exo) if exo else None
     rollouts = Rollouts(model, profile, config, cost, policy)
@@ -175,6 +189,8 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
     start_points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
     diverged = False
     ids = controller.ids
+    if controls == "posture":
+        target_length = kin.actuator_lengths(kin.target_qpos(profile.q_ref[profile.planned_qpos][None]))[0, ids]
 
     def exo_targets(z):
         return (policy.hip_targets(z[:, :nzp]), z[:, nzp]) if policy else None
@@ -237,12 +253,17 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         if pushes:
             force = sum((f for t0, t1, f in pushes if t0 <= data.time < t1), np.zeros(3))
             data.xfrc_applied[pushed, :3] = force
-        if step % exec_steps == 0:
+        if planning and step % exec_steps == 0:
             plan()
         mujoco.mj_step1(model, data)
         if step % frame_stride == 0:
             record()
-        data.ctrl[ids] = controller.control_data(target_length, data)
+        if target_length is not None:
+            data.ctrl[ids] = controller.control_data(target_length, data)
+        elif controls == "passive":
+            data.ctrl[ids] = 0.0
+        else:
+            data.ctrl[ids] = controls(data)
         if policy:
             data.ctrl[policy.ids] = policy.torque(data.qpos, data.qvel, data.xmat[profile.pelvis],
                                                   data.cvel[profile.pelvis, :3], *exo_target)[0]

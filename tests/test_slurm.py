@@ -34,9 +34,10 @@ def test_tiny_study_on_slurm_equals_the_local_run(slurm, study, tmp_path):
                         *TEST_CLUSTER_ARGS], cwd=wd, capture_output=True, text=True, timeout=900)
     log = r.stdout + r.stderr
     assert r.returncode == 0, log[-4000:]
-    # every job went through SLURM: 5 shards, the tuning and one job for the analysis group
+    # every job went through SLURM: 5 shards, the tuning, SAC's training, 4 baseline
+    # evaluations and one job for the analysis group
     submitted = re.findall(r"has been submitted with SLURM jobid (\d+)", log)
-    assert len(submitted) == 7, log[-4000:]
+    assert len(submitted) == 12, log[-4000:]
     assert len(re.findall(r"Group job analysis", log)) == 1
     jobs = subprocess.run(["squeue", "-h", "--states=all", "-o", "%i %T"], capture_output=True, text=True).stdout
     states = dict(line.split() for line in jobs.splitlines())

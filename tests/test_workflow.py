@@ -17,7 +17,7 @@ from workflow_util import ROOT, SNAKEMAKE, snakemake
 from hbc.study import trial_seed
 
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
-           "push_success", "push_glutei"]
+           "push_success", "push_glutei", "standing_duration", "sac_training"]
 ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders",
                   "rectus_femoris", "emg"}
 
@@ -57,6 +57,8 @@ def test_tiny_study_writes_every_output(study):
         for ext in ("png", "pdf"):
             f = study / "results/figures" / f"{fig}.{ext}"
             assert f.stat().st_size > 5000, f
+    durations = (study / "results/tables/standing_duration.csv").read_text().splitlines()
+    assert [line.split(",")[0] for line in durations[1:]] == ["hbc", "posture", "passive", "sac"]
     for table in ("events.parquet", "events.csv", "fall_summary.csv", "balance_region.csv"):
         assert (study / "results/tables" / table).stat().st_size > 0
     con = duckdb.connect()

@@ -30,6 +30,8 @@ groups:
   exo_bo_figure: analysis
   push_test: analysis
   renders: analysis
+  standing_duration: analysis
+  sac_training: analysis
 group-components:
   analysis: 20                  # all analysis jobs in one SLURM job
 # one analysis slot: the jobs of the group run one after another on one core (a group's
@@ -56,6 +58,10 @@ set-resources:
   push_test:
     analysis_slot: 1
   renders:
+    analysis_slot: 1
+  standing_duration:
+    analysis_slot: 1
+  sac_training:
     analysis_slot: 1
 
 # On a cluster whose partitions cap run time below what a job asks for (the paper config's

@@ -1,4 +1,5 @@
 import json
+import math
 
 from snakemake.utils import min_version
 
@@ -237,3 +238,73 @@ RENDER_PICKS = render_picks()
 
 def render_outputs():
     return {name: f"results/figures/render_{name}.png" for name in RENDER_PICKS}
+
+
+# standing duration of HBC against baseline controllers (optional)
+BASELINES = config.get("baselines") or {}
+BASELINE_SEEDS = [
+    trial_seed(config["base_seed"], "baseline", i)
+    for i in range(BASELINES.get("trials", 0))
+]
+
+
+def baseline_policy_input(wildcards):
+    return (
+        {"policy": rules.train_sac.output.policy}
+        if wildcards.controller == "sac"
+        else {}
+    )
+
+
+def sac_settings():
+    from hbc.rl import SacSettings
+
+    return SacSettings.from_spec(BASELINES.get("sac"))
+
+
+try:
+    sac_settings()
+except HbcError as e:
+    raise WorkflowError(f"hbc: error: {e}") from None
+
+
+def sac_runtime(wildcards, attempt):
+    # measured: 25-50 ms per SAC step on MyoFullBody (416 muscles), training on one core
+    return attempt * (
+        resources.STARTUP_MIN
+        + math.ceil(0.05 * sac_settings().timesteps * resources.SAFETY / 60)
+    )
+
+
+def sac_mem_mb(wildcards, attempt):
+    return (
+        attempt * resources.memory_mb(MODEL_NAME, 0.0) + attempt * 1000
+    )  # + replay buffer and torch
+
+
+def baseline_runtime(wildcards, attempt):
+    sim_seconds = BASELINES["duration"] * BASELINES["trials"]
+    if (
+        wildcards.controller != "hbc"
+    ):  # the baselines fall within seconds and plan nothing
+        return attempt * (resources.STARTUP_MIN + 5)
+    return attempt * resources.runtime_minutes(
+        MODEL_NAME, planner_config(), sim_seconds
+    )
+
+
+def baseline_mem_mb(wildcards, attempt):
+    return attempt * resources.memory_mb(MODEL_NAME, BASELINES["duration"]) + (
+        attempt * 1000 if wildcards.controller == "sac" else 0
+    )
+
+
+def baseline_outputs():
+    if not BASELINES:
+        return []
+    sac = (
+        ["results/figures/sac_training.png"]
+        if "sac" in BASELINES["controllers"]
+        else []
+    )
+    return [rules.standing_duration.output, *sac]

@@ -71,6 +71,21 @@ properties:
             - {type: object}
         settings:
           type: object
+  baselines:
+    type: object
+    additionalProperties: false
+    required: [controllers, trials, duration]
+    description: standing duration of HBC against baseline controllers (hbc/baselines.py)
+    properties:
+      controllers:
+        type: array
+        minItems: 1
+        items: {enum: [hbc, posture, passive, sac]}
+      trials: {type: integer, minimum: 1}
+      duration: {type: number, exclusiveMinimum: 0}
+      sac:
+        type: object
+        description: SAC's training budget and settings (hbc/rl.py SacSettings)
   exoskeleton:
     type: object
     additionalProperties: false

@@ -1,0 +1,178 @@
+"""The deep-RL baseline: SAC (stable-baselines3) on muscle controls, reward = −balance cost.
+
+The environment is the trial's: the same model, seeded start states and cost, gravity and
+contacts as loaded. An episode ends at a fall (a body other than the feet touches the ground,
+or the CoM sinks below half its start height) or after `episode_seconds`. The policy acts every
+`action_period` seconds and holds its controls in between.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+from .config import HbcConfig
+from .cost import BalanceCost, state_from_arrays, support_point_positions
+from .posture import PostureKinematics
+from .trial import ground_body, seeded_start, standing_height
+
+
+@dataclass(frozen=True)
+class SacSettings:
+    timesteps: int = 20000  # policy decisions in training (the budget)
+    action_period: float = 0.01  # s between decisions
+    episode_seconds: float = 5.0
+    learning_starts: int = 1000
+    buffer_size: int = 100_000
+    batch_size: int = 256
+    learning_rate: float = 3e-4
+    seed: int = 0
+
+    @classmethod
+    def from_spec(cls, spec: dict | None) -> "SacSettings":
+        import dataclasses
+
+        from .errors import ConfigError
+
+        spec = dict(spec or {})
+        known = {f.name: f.type for f in dataclasses.fields(cls)}
+        for k, v in spec.items():
+            if k not in known:
+                raise ConfigError(f"unknown config key baselines.sac.{k} (known: {', '.join(sorted(known))})")
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or v <= 0 and k != "seed":
+                raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected a positive number")
+        ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed"}
+        return cls(**{k: int(v) if k in ints else float(v) for k, v in spec.items()})
+
+
+def observation(model, data, profile) -> np.ndarray:
+    """Joint state (without the root's horizontal position), CoM relative to the feet, CoM velocity."""
+    mujoco.mj_subtreeVel(model, data)
+    points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
+    com = data.subtree_com[0] - np.append(points[:, :2].mean(axis=0), points[:, 2].min())
+    return np.concatenate([data.qpos[2:], data.qvel, com, data.subtree_linvel[0, :2]]).astype(np.float32)
+
+
+def fallen(model, data, profile, start_com_height: float) -> bool:
+    """A body other than the feet touches the ground, or the CoM has sunk below half its
+    starting height. (The CoM leaving the support polygon is not enough: it often returns,
+    and the first steps stand on one foot while the start posture settles.)"""
+    feet = set(profile.feet) | {-1}
+    if any(ground_body(model, data.contact[i]) not in feet for i in range(data.ncon)):
+        return True
+    return data.subtree_com[0, 2] < 0.5 * start_com_height
+
+
+class BalanceEnv(gym.Env):
+    def __init__(self, model, profile, config: HbcConfig, settings: SacSettings):
+        self.model, self.profile, self.settings = model, profile, settings
+        self.kin = PostureKinematics(model, profile)
+        self.cost = BalanceCost(profile, config.cost, standing_height(model, profile))
+        self.muscles = np.flatnonzero(model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE)
+        self.substeps = max(1, int(round(settings.action_period / model.opt.timestep)))
+        self.rng = np.random.default_rng(settings.seed)
+        self.data = seeded_start(model, profile, self.rng, self.kin)
+        self.start_height = float(self.data.subtree_com[0, 2])
+        n = observation(model, self.data, profile).size
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (len(self.muscles),), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+        self.data = seeded_start(self.model, self.profile, self.rng, self.kin)
+        self.start_height = float(self.data.subtree_com[0, 2])
+        return observation(self.model, self.data, self.profile), {}
+
+    def step(self, action):
+        m, d = self.model, self.data
+        d.ctrl[self.muscles] = controls_of(action)
+        for _ in range(self.substeps):
+            mujoco.mj_step(m, d)
+        if not np.isfinite(d.qpos).all():
+            return np.zeros(self.observation_space.shape, np.float32), -1e3, True, False, {"diverged": True}
+        obs = observation(m, d, self.profile)
+        s = state_from_arrays(self.profile, d.xpos[None], d.xmat[None], d.subtree_com[None], d.qpos[None],
+                              d.subtree_linvel[None, 0, :2])
+        reward = -float(self.cost(s)[0])
+        terminated = fallen(m, d, self.profile, self.start_height)
+        truncated = d.time >= self.settings.episode_seconds
+        return obs, reward, terminated, truncated, {}
+
+
+def controls_of(action) -> np.ndarray:
+    """SAC's actions in [−1, 1] as muscle controls in [0, 1]."""
+    return np.clip(0.5 * (np.asarray(action, float) + 1.0), 0.0, 1.0)
+
+
+def train_sac(model, profile, config: HbcConfig, settings: SacSettings, policy_out, curve_out, log=sys.stderr) -> dict:
+    """Train within the budget; write the policy (.zip) and the training curve (one row per episode)."""
+    import polars as pl
+    import torch
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from .records import atomic_write, write_frame_atomic
+
+    torch.set_num_threads(1)
+    env = BalanceEnv(model, profile, config, settings)
+    episodes, start = [], time.perf_counter()
+
+    class Curve(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.ret, self.len, self.last = 0.0, 0, 0.0
+
+        def _on_step(self) -> bool:
+            self.ret += float(self.locals["rewards"][0])
+            self.len += 1
+            if self.locals["dones"][0]:
+                episodes.append({"episode": len(episodes), "timesteps": self.num_timesteps, "return": self.ret,
+                                 "seconds": self.len * settings.action_period,
+                                 "wall_s": time.perf_counter() - start})
+                self.ret, self.len = 0.0, 0
+            if time.perf_counter() - self.last > 10:
+                self.last = time.perf_counter()
+                wall = self.last - start
+                log.write(f"sac {self.num_timesteps}/{settings.timesteps} steps, {len(episodes)} episodes, "
+                          f"wall {wall:.0f} s, ETA {wall / max(1, self.num_timesteps) * (settings.timesteps - self.num_timesteps):.0f} s\n")
+                log.flush()
+            return True
+
+    agent = SAC("MlpPolicy", env, learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
+                learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
+                device="cpu", verbose=0)
+    agent.learn(total_timesteps=settings.timesteps, callback=Curve())
+    atomic_write(policy_out, lambda tmp: agent.save(Path(tmp).with_suffix(".zip")) or
+                 Path(tmp).with_suffix(".zip").replace(tmp))
+    curve = pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64, "return": pl.Float64,
+                                           "seconds": pl.Float64, "wall_s": pl.Float64})
+    write_frame_atomic(curve, curve_out)
+    return {"episodes": len(episodes), "wall_s": time.perf_counter() - start}
+
+
+class SacPolicy:
+    """A trained policy as `controls` for run_trial: it decides every action_period seconds."""
+
+    def __init__(self, path, model, profile, settings: SacSettings):
+        from stable_baselines3 import SAC
+
+        self.agent = SAC.load(path, device="cpu")
+        self.model, self.profile = model, profile
+        self.period = settings.action_period
+        self.next_time = -np.inf
+        self.u = None
+
+    def __call__(self, data) -> np.ndarray:
+        if data.time >= self.next_time - 1e-9:
+            action, _ = self.agent.predict(observation(self.model, data, self.profile), deterministic=True)
+            self.u = controls_of(action)
+            self.next_time = data.time + self.period
+        return self.u

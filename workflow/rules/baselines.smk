@@ -1,0 +1,87 @@
+rule train_sac:
+    output:
+        policy="results/baselines/sac_policy.zip",
+        curve="results/baselines/sac_training.csv",
+    log:
+        "results/logs/train_sac.log",
+    benchmark:
+        "results/benchmarks/train_sac.tsv"
+    conda:
+        "../../envs/hbc.yaml"
+    resources:
+        mem_mb=sac_mem_mb,
+        runtime=sac_runtime,
+    params:
+        model=config["model"],
+        model_path=config.get("model_path"),
+        sac=json.dumps(BASELINES.get("sac", {}), sort_keys=True),
+        settings=json.dumps(config.get("settings", {}), sort_keys=True),
+    script:
+        "../scripts/train_sac.py"
+
+
+rule evaluate_baseline:
+    input:
+        unpack(baseline_policy_input),
+    output:
+        "results/baselines/{controller}.parquet",
+    log:
+        "results/logs/evaluate_baseline/{controller}.log",
+    benchmark:
+        "results/benchmarks/evaluate_baseline/{controller}.tsv"
+    conda:
+        "../../envs/hbc.yaml"
+    resources:
+        mem_mb=baseline_mem_mb,
+        runtime=baseline_runtime,
+    params:
+        model=config["model"],
+        model_path=config.get("model_path"),
+        seeds=BASELINE_SEEDS,
+        duration=BASELINES.get("duration"),
+        sac=json.dumps(BASELINES.get("sac", {}), sort_keys=True),
+        settings=json.dumps(config.get("settings", {}), sort_keys=True),
+    script:
+        "../scripts/evaluate_baseline.py"
+
+
+rule standing_duration:
+    input:
+        trials=expand(
+            "results/baselines/{c}.parquet", c=BASELINES.get("controllers", [])
+        ),
+    output:
+        png="results/figures/standing_duration.png",
+        pdf="results/figures/standing_duration.pdf",
+        table="results/tables/standing_duration.csv",
+    log:
+        "results/logs/standing_duration.log",
+    benchmark:
+        "results/benchmarks/standing_duration.tsv"
+    conda:
+        "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
+    params:
+        controllers=BASELINES.get("controllers", []),
+        duration=BASELINES.get("duration"),
+    script:
+        "../scripts/standing_duration.py"
+
+
+rule sac_training:
+    input:
+        curve=rules.train_sac.output.curve,
+    output:
+        png="results/figures/sac_training.png",
+        pdf="results/figures/sac_training.pdf",
+    log:
+        "results/logs/sac_training.log",
+    conda:
+        "../../envs/hbc.yaml"
+    resources:
+        mem_mb=analysis_mem_mb,
+        runtime=analysis_runtime,
+    script:
+        "../scripts/sac_training.py"

@@ -1,0 +1,19 @@
+"""Standing duration per controller: figure and table (rule standing_duration)."""
+
+import polars as pl
+
+from hbc import figures
+from hbc.records import write_frame_atomic
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+rows = pl.concat([pl.read_parquet(f).select("condition", "seed", "outcome", "standing_time") for f in i.trials])
+rows = rows.rename({"condition": "controller"})
+table = (rows.group_by("controller").agg(trials=pl.len(), mean_s=pl.col("standing_time").mean(),
+                                         median_s=pl.col("standing_time").median(),
+                                         min_s=pl.col("standing_time").min(), max_s=pl.col("standing_time").max(),
+                                         reached_limit=(pl.col("standing_time") >= p.duration - 1e-6).sum())
+         .with_columns(limit_s=pl.lit(p.duration)))
+order = {c: k for k, c in enumerate(p.controllers)}
+table = table.sort(pl.col("controller").replace_strict(order, return_dtype=pl.Int64))
+write_frame_atomic(table, o.table)
+figures.save(figures.standing_durations(rows.to_dicts(), list(p.controllers), p.duration), o.png, o.pdf)
