@@ -29,6 +29,7 @@ from .records import atomic_write, frames_path, read_table  # noqa: E402
 TRAIL_RGBA = (1.0, 0.45, 0.0, 1.0)
 POLYGON_RGBA = (0.1, 0.7, 0.2, 1.0)
 HIGHLIGHT_RGBA = (0.95, 0.1, 0.1, 1.0)
+MUTED_RGBA = (0.75, 0.72, 0.68, 0.35)  # the other muscles, beside highlighted ones
 EXO_RGBA = (0.15, 0.25, 0.6, 0.9)
 HIDDEN_GROUP = 5  # tendons not shown are moved to this visual group, which is switched off
 
@@ -137,6 +138,8 @@ class TrialRenderer:
                 m.tendon_width[t] *= 2.5
             elif view.muscles != "all":
                 m.tendon_group[t] = HIDDEN_GROUP
+            elif highlighted:
+                m.tendon_rgba[t] = MUTED_RGBA
 
     def _thigh_segments(self) -> list[tuple[int, int]]:
         """(hip joint, knee body) per side: the device's cuffs run down the upper thigh."""
@@ -149,25 +152,21 @@ class TrialRenderer:
                 out.append((int(j.id), children[0]))
         return out
 
-    def _add_line(self, a, b, rgba, width=3.0):
+    def _add_connector(self, kind, a, b, width, rgba):
+        """A line (width in pixels) or capsule (radius in m) from a to b, added to the scene."""
         scn = self.renderer.scene
         if scn.ngeom >= scn.maxgeom:
             return
         g = scn.geoms[scn.ngeom]
-        mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_LINE, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
-                            np.asarray(rgba, np.float32))
-        mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_LINE, width, np.asarray(a, float), np.asarray(b, float))
+        mujoco.mjv_initGeom(g, kind, np.zeros(3), np.zeros(3), np.eye(3).ravel(), np.asarray(rgba, np.float32))
+        mujoco.mjv_connector(g, kind, width, np.asarray(a, float), np.asarray(b, float))
         scn.ngeom += 1
 
+    def _add_line(self, a, b, rgba, width=3.0):
+        self._add_connector(mujoco.mjtGeom.mjGEOM_LINE, a, b, width, rgba)
+
     def _add_capsule(self, a, b, radius, rgba):
-        scn = self.renderer.scene
-        if scn.ngeom >= scn.maxgeom:
-            return
-        g = scn.geoms[scn.ngeom]
-        mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_CAPSULE, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
-                            np.asarray(rgba, np.float32))
-        mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_CAPSULE, radius, np.asarray(a, float), np.asarray(b, float))
-        scn.ngeom += 1
+        self._add_connector(mujoco.mjtGeom.mjGEOM_CAPSULE, a, b, radius, rgba)
 
     def frame(self, trial: Trial, k: int) -> np.ndarray:
         m, d, v = self.model, self.data, self.view

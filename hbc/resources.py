@@ -29,12 +29,13 @@ def rollout_steps_per_sim_s(config: HbcConfig) -> float:
     return p.particles * p.iterations * p.horizon / (p.execution * p.rollout_timestep)
 
 
-# myofullbody: 97.2 CPU s per 5 s trial, 12 particles, 1 iteration, 0.8 s / 0.1 s, 4 ms;
-# 102-117 CPU s beside a second trial. ms-human-700: 295-360 s per 5 s trial beside a second
-# trial, 24 particles at 2 ms. Memory: 517 and 585 MB after a 0.4 s trial, 727 MB for the
-# largest shard job of the default study (2 × 5 s); frames 2.98 and 3.79 MB per second.
+# myofullbody: 439.8 CPU s for two 15 s trials that stood (the default study's HBC baseline,
+# one rollout thread; 2 threads in `hbc bench` cost 97.2 CPU s per 5 s); 12 particles,
+# 1 iteration, 0.8 s / 0.1 s, 4 ms. ms-human-700: 295-360 s per 5 s trial beside a second
+# trial, 24 particles at 2 ms. Memory: 517 and 585 MB after a 0.4 s trial; the default
+# study's shard jobs (2 × 5 s) peaked at 592-626 MB; frames 2.98 and 3.79 MB per second.
 REFERENCES = {
-    "myofullbody": Reference(23.0, 12 * 0.8 / (0.1 * 0.004), 520.0, 3.0),
+    "myofullbody": Reference(15.0, 12 * 0.8 / (0.1 * 0.004), 520.0, 3.0),
     "ms-human-700": Reference(72.0, 24 * 0.8 / (0.1 * 0.002), 590.0, 3.8),
 }
 SAFETY = 1.5
@@ -66,11 +67,14 @@ def memory_mb(model_name: str, held_sim_seconds: float, processes: int = 1) -> i
     return int(100 * math.ceil(mb / 100))
 
 
-# The analysis rules (events, figures, database) read selected columns of every frame
-# through DuckDB; measured on the default study (docs/status.md).
-ANALYSIS_BASE_MEM_MB = 400.0
-ANALYSIS_MEM_MB_PER_SIM_S = 1.0
-ANALYSIS_CPU_S_PER_SIM_S = 0.1
+# The analysis rules (events, figures, database) read selected columns of the frames through
+# DuckDB. On the default study (111 s of frames) they peaked at 97-342 MB and ran 0.5-3 s,
+# mostly start-up; its largest query result (the standing frames' muscle columns) held
+# 0.11 MB per simulated second and took 0.6 s for 36 s. Memory allows the result and two
+# working copies of it.
+ANALYSIS_BASE_MEM_MB = 350.0
+ANALYSIS_MEM_MB_PER_SIM_S = 0.33
+ANALYSIS_CPU_S_PER_SIM_S = 0.03
 
 
 def analysis_memory_mb(study_sim_seconds: float) -> int:

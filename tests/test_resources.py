@@ -1,3 +1,5 @@
+import math
+
 import pytest
 
 from hbc import resources
@@ -13,7 +15,8 @@ def test_requests_scale_with_the_planner_work_and_the_trials():
     coarser = effective_config(None, {"planner": {"rollout_timestep": 0.008}})
     assert resources.cpu_seconds("myofullbody", coarser, 5.0) == pytest.approx(one / 2)
     short, long = resources.runtime_minutes("myofullbody", base, 10.0), resources.runtime_minutes("myofullbody", base, 100.0)
-    assert short == resources.STARTUP_MIN + 6  # 1.5 × 230 CPU s, in whole minutes
+    ref = resources.REFERENCES["myofullbody"].cpu_s_per_sim_s
+    assert short == resources.STARTUP_MIN + math.ceil(1.5 * 10 * ref / 60)  # whole minutes
     assert long > 9 * (short - resources.STARTUP_MIN)
     assert resources.runtime_minutes("myofullbody", base, 100.0, cores=4) < long
 

@@ -236,6 +236,14 @@ def render_picks():
 RENDER_PICKS = render_picks()
 
 
+def render_mem_mb(wildcards, attempt):
+    # measured: 809 MB for the default study's three pictures (a model and a GL context each)
+    return attempt * (
+        analysis_mem_mb(wildcards, 1)
+        + resources.memory_mb(MODEL_NAME, config["duration"])
+    )
+
+
 def render_outputs():
     return {name: f"results/figures/render_{name}.png" for name in RENDER_PICKS}
 

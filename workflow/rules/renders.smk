@@ -10,7 +10,7 @@ rule renders:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
+        mem_mb=render_mem_mb,
         runtime=analysis_runtime,
     params:
         picks=RENDER_PICKS,

@@ -12,7 +12,6 @@ from hbc.render import View, event_marks, load_trial_from, render
 i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
 con = connect(i.trials, i.frames)
 with open(snakemake.log[0], "w") as log:  # noqa: F821
-    model_cache = {}
     for name, pick in p.picks.items():
         trial = load_trial_from(con, pick["sql"], pick["params"])
         model, profile, _ = build(trial.row["model"], p.model_path)

@@ -12,7 +12,7 @@ table = (rows.group_by("controller").agg(trials=pl.len(), mean_s=pl.col("standin
                                          median_s=pl.col("standing_time").median(),
                                          min_s=pl.col("standing_time").min(), max_s=pl.col("standing_time").max(),
                                          reached_limit=(pl.col("standing_time") >= p.duration - 1e-6).sum())
-         .with_columns(limit_s=pl.lit(p.duration)))
+         .with_columns(pl.col("mean_s", "median_s", "min_s", "max_s").round(3), limit_s=pl.lit(p.duration)))
 order = {c: k for k, c in enumerate(p.controllers)}
 table = table.sort(pl.col("controller").replace_strict(order, return_dtype=pl.Int64))
 write_frame_atomic(table, o.table)
