@@ -22,12 +22,19 @@ CONF = Path("/etc/slurm/slurm.conf")
 MARK = "# written by hbc's SLURM test; removed when it ends"
 
 
+def _sbin_on_path() -> None:
+    """The daemons live in /usr/sbin, which a non-login shell's PATH may lack."""
+    parts = os.environ.get("PATH", "").split(os.pathsep)
+    os.environ["PATH"] = os.pathsep.join(parts + [d for d in ("/usr/sbin", "/sbin") if d not in parts])
+
+
 def _missing_commands() -> list[str]:
-    return [c for c in COMMANDS if not shutil.which(c) and not Path(f"/usr/sbin/{c}").exists()]
+    return [c for c in COMMANDS if not shutil.which(c)]
 
 
 def why_not() -> str | None:
     """The reason this machine cannot host the test cluster, or None."""
+    _sbin_on_path()
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
         return "starting SLURM daemons needs root"
     if CONF.exists() and MARK not in CONF.read_text():
