@@ -12,7 +12,7 @@ from .config import effective_config
 from .errors import ConfigError
 from .model import Condition, build
 from .simulate import summarise
-from .trial import run_trial
+from .trial import Progress, run_trial
 
 CONTROLLERS = ("hbc", "posture", "passive", "sac")
 
@@ -33,7 +33,9 @@ def evaluate(controller: str, model_name: str, model_path, seeds: list[int], dur
             controls = SacPolicy(policy, model, profile, sac_settings)
         else:
             controls = controller
-        result = run_trial(model, profile, config, seed, duration, controls=controls)
+        log.write(f"{controller} trial {n}/{len(seeds)}: seed {seed}\n")
+        result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
+                           controls=controls)
         rows.append(summarise(result, profile.name, condition, applied, seed, duration, config))
         wall = time.perf_counter() - start
         log.write(f"{controller} trial {n}/{len(seeds)} seed {seed}: {rows[-1]['outcome']}, standing "
