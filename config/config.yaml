@@ -58,14 +58,16 @@ exoskeleton:
   push_test: {without: exo_off, with: exo_on}
 
 # Standing duration of HBC against baselines (hbc/baselines.py): the same model, cost and
-# seeded start states; a trial ends at the paper's 60 s limit or 1 s after a fall. SAC
-# (stable-baselines3) learns on the muscle controls with reward −cost within `sac.timesteps`
-# decisions (every 10 ms); measured 25-50 ms a step here, so the default budget is a few
-# minutes and far short of learning to stand (config/paper.yaml: 10⁶ steps, 20 trials).
+# seeded start states; a trial ends at the limit or 1 s after a fall. The paper's limit is
+# 60 s (config/paper.yaml), but one 60 s HBC trial that stands takes about 20 min on a core
+# here (1167 s measured), so the default study stops at 15 s. SAC (stable-baselines3) learns
+# on the muscle controls with reward −cost within `sac.timesteps` decisions (every 10 ms);
+# measured 25-50 ms a step here, so the default budget is a few minutes and far short of
+# learning to stand (config/paper.yaml: 10⁶ steps, 20 trials).
 baselines:
   controllers: [hbc, posture, passive, sac]
   trials: 2
-  duration: 60.0
+  duration: 15.0
   sac: {timesteps: 4000, episode_seconds: 5.0, learning_starts: 1000, seed: 0}
 
 analysis:
