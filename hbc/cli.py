@@ -81,15 +81,11 @@ def _render(args) -> None:
 
         raise no_gl_backend(e) from None
     from .model import build
-    from .render import View, event_marks, load_trial, render
+    from .render import load_trial, render, view_of
 
     trial = load_trial(args.trial, args.results)
-    changes = trial.changes
     model, profile, _ = build(trial.row["model"], args.model_path, profile_path=args.profile)
-    changed = tuple(changes.get("muscle_force_scale") or {})
-    view = View(width=args.width, height=args.height, muscles="highlighted" if args.muscles == "changed" else args.muscles,
-                highlight=changed if args.muscles != "none" else (), exo=bool(changes.get("exo")),
-                label=f"{trial.row['trial_id']}: {trial.row['outcome']}", marks=event_marks(trial.row))
+    view = view_of(trial, args.muscles, width=args.width, height=args.height)
     n = render(trial, model, profile, args.out, view, fps=args.fps, at=args.time)
     print(f"{trial.row['trial_id']}: {n} frame{'s' if n != 1 else ''} -> {args.out}")
 

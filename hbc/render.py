@@ -50,6 +50,16 @@ class View:
     marks: dict = field(default_factory=dict)  # event name -> time, written under the clock
 
 
+def view_of(trial: "Trial", muscles: str = "none", **size) -> View:
+    """The view of a recorded trial: its id, outcome and fall events written on it, the
+    exoskeleton drawn if the trial had one, and with muscles drawn ("all" or "changed") the
+    ones its condition changed in red."""
+    changed = tuple(trial.changes.get("muscle_force_scale") or {}) if muscles != "none" else ()
+    return View(muscles="highlighted" if muscles == "changed" else muscles, highlight=changed,
+                exo=bool(trial.changes.get("exo")), label=f"{trial.row['trial_id']}: {trial.row['outcome']}",
+                marks=event_marks(trial.row), **size)
+
+
 @dataclass
 class Trial:
     row: dict

@@ -38,7 +38,8 @@ def condition_settings(condition):
 
 
 def check_study():
-    """Fail before any job starts: unknown model or profile, bad settings."""
+    """Fail before any job starts: unknown model or profile, bad settings. Returns the
+    model's profile."""
     try:
         if REFERENCE not in CONDITIONS:
             raise HbcError(
@@ -67,9 +68,10 @@ def check_study():
                     )
     except HbcError as e:
         raise WorkflowError(f"hbc: error: {e}") from None
+    return raw
 
 
-check_study()
+PROFILE = check_study()
 
 
 def shard_files(kind, conditions=None):
@@ -149,7 +151,6 @@ def exo_outputs():
 
 # cluster requests (cores, memory, minutes), scaled from measured figures (hbc/resources.py);
 # a retried job asks for more time and memory on each attempt
-PROFILE = load_profile_file(config["model"])
 MODEL_NAME = PROFILE.get("name", config["model"])
 
 

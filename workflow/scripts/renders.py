@@ -7,7 +7,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
 
 from hbc.database import connect
 from hbc.model import build
-from hbc.render import View, event_marks, load_trial_from, render
+from hbc.render import load_trial_from, render, view_of
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
 con = connect(i.trials, i.frames)
@@ -15,9 +15,8 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821
     for name, pick in p.picks.items():
         trial = load_trial_from(con, pick["sql"], pick["params"])
         model, profile, _ = build(trial.row["model"], p.model_path)
-        changed = tuple(trial.changes.get("muscle_force_scale") or {}) if pick.get("muscles") else ()
-        view = View(muscles="all" if changed else "none", highlight=changed, exo=bool(trial.changes.get("exo")),
-                    label=f"{trial.row['trial_id']}: {trial.row['outcome']}", marks=event_marks(trial.row))
+        changed = pick.get("muscles") and trial.changes.get("muscle_force_scale")
+        view = view_of(trial, "all" if changed else "none")
         at = trial.row.get(pick["at"]) if pick.get("at") else None
         render(trial, model, profile, o[name], view, at=at, log=log)
         log.write(f"{name}: {trial.row['trial_id']} at {at if at is not None else 'the end'} -> {o[name]}\n")
