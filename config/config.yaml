@@ -29,14 +29,15 @@ conditions:
     # pushes: at 80 N seeds 1 and 2 stood; 150 N and 250 N felled them at the first push)
     trials: 4
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
-  # the push test: the same seeds and pushes without and with the hip exoskeleton
-  # (90 N: at 120 N all 4 fell with and without it)
+  # the push test: the same seeds and pushes without and with the hip exoskeleton, paired by
+  # seed (90 N: at 120 N all 4 fell with and without it; at 90 N about 1 in 4 stands, so 4
+  # pairs could not tell devices apart and 12 are the least that say anything)
   exo_off:
-    trials: 4
+    trials: 12
     seed_key: push_test
     push: {times: [1.0, 2.0, 3.0], force: 90.0, duration: 0.2, body: pelvis}
   exo_on:
-    trials: 4
+    trials: 12
     seed_key: push_test
     push: {times: [1.0, 2.0, 3.0], force: 90.0, duration: 0.2, body: pelvis}
     exo: optimised            # the device below with the gains Bayesian optimisation found
@@ -48,8 +49,10 @@ exoskeleton:
   device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
   bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
   tuning:
-    iterations: 4           # the paper ran 600; see config/paper.yaml
-    initial: 2              # quasi-random (Sobol) points before log-EI steps
+    iterations: 5           # the paper ran 600; see config/paper.yaml
+    # evaluated first: the zero-torque device, so the history shows what tuning gains over it
+    reference: {kp_e: 0.0, kd_e: 0.0, kp_t: 0.0, w: 0.0}
+    initial: 2              # quasi-random (Sobol) points after it, before log-EI steps
     trials: 5
     duration: 3.0
     seed: 0

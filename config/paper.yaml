@@ -36,6 +36,7 @@ exoskeleton:
   bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
   tuning:
     iterations: 600         # as in the paper
+    reference: {kp_e: 0.0, kd_e: 0.0, kp_t: 0.0, w: 0.0}   # the zero-torque device first
     initial: 10
     trials: 5
     duration: 5.0

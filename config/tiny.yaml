@@ -26,7 +26,8 @@ conditions:
 exoskeleton:
   device: {torque_limit: 60.0, kd_t: 20.0}
   bounds: {kp_e: [0, 200], kd_e: [0, 20], kp_t: [0, 400], w: [0, 1]}
-  tuning: {iterations: 3, initial: 2, trials: 2, duration: 0.04, workers: 2,
+  tuning: {iterations: 3, initial: 1, trials: 2, duration: 0.04, workers: 2,
+           reference: {kp_e: 0, kd_e: 0, kp_t: 0, w: 0},
            push: {times: [0.01], force: 100.0, duration: 0.02}}
   push_test: {without: exo_off, with: exo_on}
 baselines:

@@ -13,6 +13,7 @@ dependencies:
   - python-duckdb>=2.0
   - polars>=2.0
   - matplotlib-base>=3.8
+  - scipy>=1.10
   - pip:
       - mujoco==4.0.1
       - musclemimic-models==1.0.6

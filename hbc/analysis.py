@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from scipy import stats
 
 from . import support
 
@@ -203,3 +204,26 @@ def wilson(successes: int, n: int, z: float = 1.959964) -> dict:
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     return {"rate": p, "ci_low": max(0.0, centre - half), "ci_high": min(1.0, centre + half)}
+
+
+def paired_outcomes(pairs: list[dict], z: float = 0.95) -> dict:
+    """Paired push test (rows: outcome_without, outcome_with, standing_without, standing_with
+    per seed): the four outcome counts, the exact McNemar p-value on the discordant pairs and
+    the mean paired difference in standing time (with − without) with its t interval."""
+    stood = np.array([[r["outcome_without"] == "stood", r["outcome_with"] == "stood"] for r in pairs], bool)
+    stood = stood.reshape(-1, 2)
+    only_with = int((~stood[:, 0] & stood[:, 1]).sum())
+    only_without = int((stood[:, 0] & ~stood[:, 1]).sum())
+    discordant = only_with + only_without
+    p = stats.binomtest(only_with, discordant, 0.5).pvalue if discordant else 1.0
+    diff = np.array([r["standing_with"] - r["standing_without"] for r in pairs], float)
+    n = len(diff)
+    mean = float(diff.mean()) if n else float("nan")
+    if n > 1:
+        half = stats.t.ppf(0.5 + z / 2, n - 1) * diff.std(ddof=1) / np.sqrt(n)
+    else:
+        half = float("nan")
+    return {"pairs": n, "both_stood": int(stood.all(axis=1).sum()), "only_with": only_with,
+            "only_without": only_without, "neither": int((~stood).all(axis=1).sum()),
+            "mcnemar_p": float(p), "standing_gain_mean": mean,
+            "standing_gain_low": mean - half, "standing_gain_high": mean + half}

@@ -1,5 +1,6 @@
 """Bayesian optimisation with BoTorch: a Gaussian-process surrogate with observation noise
 and log Expected Improvement, a few quasi-random initial points, then sequential steps.
+Points of the caller's own (a reference to beat) can be evaluated first.
 
 The history is a Parquet table written after every evaluation (atomically), so a run that
 stops resumes where it left off; the same seed gives the same points.
@@ -66,24 +67,39 @@ def _next_point(x_unit: np.ndarray, y: np.ndarray, seed: int) -> np.ndarray:
     return cand.detach().numpy()[0]
 
 
+def _given_points(given: list[dict], names: list[str], lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The caller's points (dicts of every parameter, inside the box) in unit coordinates."""
+    out = []
+    for point in given:
+        if set(point) != set(names):
+            raise ConfigError(f"bad reference point {point}: it must give exactly {', '.join(names)}")
+        x = np.array([float(point[n]) for n in names])
+        if np.any(x < lo) | np.any(x > hi):
+            raise ConfigError(f"bad reference point {point}: outside the optimisation bounds")
+        out.append((x - lo) / (hi - lo))
+    return np.array(out).reshape(len(out), len(names))
+
+
 def optimise(objective: Callable[[dict], float], bounds: dict[str, tuple[float, float]], iterations: int,
-             initial: int, history: str | Path, seed: int = 0, log=None) -> list[dict]:
-    """Maximise objective(params) over the box `bounds` in `iterations` evaluations, the
-    first `initial` of them quasi-random. Returns the history rows."""
+             initial: int, history: str | Path, seed: int = 0, log=None, given: list[dict] = ()) -> list[dict]:
+    """Maximise objective(params) over the box `bounds` in `iterations` evaluations: first
+    the `given` points (phase "given"), then `initial` quasi-random ones, then log-EI steps.
+    Returns the history rows."""
     names = list(bounds)
     lo = np.array([bounds[n][0] for n in names], float)
     hi = np.array([bounds[n][1] for n in names], float)
     if np.any(hi <= lo):
         raise ConfigError("bad optimisation bounds: every upper bound must exceed its lower bound")
-    if not 1 <= initial <= iterations:
-        raise ConfigError(f"bad value initial={initial}: must be in [1, iterations={iterations}]")
+    if not 1 <= initial <= iterations - len(given):
+        raise ConfigError(f"bad value initial={initial}: must be in [1, iterations={iterations}"
+                          + (f" - {len(given)} reference point(s)]" if given else "]"))
     rows = read_history(history, names)[:iterations]
-    init = _initial_points(len(names), initial, seed)
+    start_points = np.vstack([_given_points(list(given), names, lo, hi), _initial_points(len(names), initial, seed)])
     while len(rows) < iterations:
         n = len(rows)
         start = time.perf_counter()
-        if n < initial:
-            u, phase = init[n], "initial"
+        if n < len(start_points):
+            u, phase = start_points[n], "given" if n < len(given) else "initial"
         else:
             x_done = (np.array([[r[k] for k in names] for r in rows]) - lo) / (hi - lo)
             u, phase = _next_point(x_done, np.array([r["objective"] for r in rows]), seed + n), "ei"

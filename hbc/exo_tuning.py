@@ -2,7 +2,8 @@
 
 Objective of gains x: the negative cumulative balance cost of a trial (the integral of the
 cost over time, run to the end even after a fall, so that falling never pays), averaged
-over the same seeded trials for every x.
+over the same seeded trials for every x. A reference device (the box's zero-torque corner,
+say) can be evaluated first, so the history shows what tuning gains over it.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ def cumulative_cost(model_name: str, model_path, exo: Exoskeleton, push: Push | 
 
 def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: Push | None, seeds: list[int],
          duration: float, values: dict | None, iterations: int, initial: int, history, seed: int = 0,
-         workers: int = 1, log=sys.stderr) -> list[dict]:
+         workers: int = 1, log=sys.stderr, reference: dict | None = None) -> list[dict]:
     unknown = [k for k in bounds if k not in GAINS]
     if unknown:
         raise ConfigError(f"bad exoskeleton bound {unknown[0]!r} (tunable: {', '.join(GAINS)})")
@@ -60,4 +61,5 @@ def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: P
             worst = 2 * max(finite) if finite else 1e9
             return -float(np.mean([c if np.isfinite(c) else worst for c in costs]))
 
-        return bo.optimise(objective, bounds, iterations, initial, history, seed=seed, log=log)
+        return bo.optimise(objective, bounds, iterations, initial, history, seed=seed, log=log,
+                           given=[reference] if reference else [])

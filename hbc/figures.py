@@ -175,19 +175,25 @@ def bo_history(rows: list[dict]):
     fig, ax = plt.subplots(figsize=(5, 3.6))
     it = [r["iteration"] + 1 for r in rows]
     ax.plot(it, [r["best_so_far"] for r in rows], "-", color="k", label="best so far")
-    for phase, marker in (("initial", "s"), ("ei", "o")):
+    labels = {"given": "reference gains", "initial": "quasi-random start", "ei": "log-EI step"}
+    for phase, marker in (("given", "D"), ("initial", "s"), ("ei", "o")):
         pts = [(r["iteration"] + 1, r["objective"]) for r in rows if r["phase"] == phase]
         if pts:
-            ax.scatter(*zip(*pts), marker=marker, s=18, label="quasi-random start" if phase == "initial" else "log-EI step")
+            ax.scatter(*zip(*pts), marker=marker, s=18, label=labels[phase])
+    for r in rows:
+        if r["phase"] == "given":
+            ax.axhline(r["objective"], color="0.5", lw=0.8, ls="--")
     ax.set_xlabel("iteration")
     ax.set_ylabel("objective: −cumulative cost (mean of trials)")
     ax.legend(fontsize=8)
     return fig
 
 
-def success_rates(rows: list[dict]):
-    """rows: condition, trials, stood, rate, ci_low, ci_high."""
-    fig, ax = plt.subplots(figsize=(4, 3.6))
+def push_success(rows: list[dict], pairs: list[dict], paired: dict):
+    """Left: success rate per condition (rows: condition, trials, stood, rate, ci_low,
+    ci_high). Right: each seed's standing time without against with the exoskeleton
+    (pairs from analysis.paired_outcomes' input, paired its summary)."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(8, 3.8))
     x = np.arange(len(rows))
     rate = np.array([r["rate"] for r in rows])
     err = np.array([[r["rate"] - r["ci_low"], r["ci_high"] - r["rate"]] for r in rows]).T
@@ -196,6 +202,21 @@ def success_rates(rows: list[dict]):
     ax.set_xticks(x, [f"{r['condition']}\n{r['stood']}/{r['trials']}" for r in rows])
     ax.set_ylabel("stood through the pushes (%), 95 % Wilson CI")
     ax.set_ylim(0, 105)
+    off = np.array([r["standing_without"] for r in pairs], float)
+    on = np.array([r["standing_with"] for r in pairs], float)
+    top = max([1.0, *off, *on]) * 1.05
+    bx.plot([0, top], [0, top], color="0.6", lw=0.8, ls="--")
+    bx.scatter(off, on, s=18, color=CONDITION_COLOURS[1], zorder=3)
+    bx.set_xlim(0, top)
+    bx.set_ylim(0, top)
+    bx.set_aspect("equal")
+    bx.set_xlabel("standing time without (s)")
+    bx.set_ylabel("with the exoskeleton (s)")
+    bx.set_title(f"{paired['pairs']} seeds: stood only with {paired['only_with']}, only without "
+                 f"{paired['only_without']}\nMcNemar p = {paired['mcnemar_p']:.2g}; gain "
+                 f"{paired['standing_gain_mean']:+.2f} s [{paired['standing_gain_low']:+.2f}, "
+                 f"{paired['standing_gain_high']:+.2f}]", fontsize=8)
+    fig.tight_layout()
     return fig
 
 

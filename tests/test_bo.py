@@ -60,3 +60,27 @@ def test_history_must_match_the_parameters(tmp_path):
     with pytest.raises(ConfigError, match="no column c"):
         bo.optimise(quadratic, {**BOUNDS, "c": (0, 1)}, 3, 2, path)
     assert np.isfinite(bo.read_history(path, list(BOUNDS))[0]["objective"])
+
+
+def test_reference_points_come_first_and_count_as_evaluations(tmp_path):
+    reference = {"a": 0.0, "b": 1.0}
+    rows = bo.optimise(quadratic, BOUNDS, iterations=6, initial=2, history=tmp_path / "h.parquet", seed=1,
+                       given=[reference])
+    assert [r["phase"] for r in rows] == ["given", "initial", "initial", "ei", "ei", "ei"]
+    assert {k: rows[0][k] for k in BOUNDS} == reference
+    assert rows[0]["objective"] == pytest.approx(quadratic(reference))
+    # the quasi-random points are those of a run without the reference
+    plain = bo.optimise(quadratic, BOUNDS, iterations=2, initial=2, history=tmp_path / "p.parquet", seed=1)
+    assert [[r[k] for k in BOUNDS] for r in rows[1:3]] == [[r[k] for k in BOUNDS] for r in plain]
+    assert rows[-1]["best_so_far"] > rows[0]["objective"]
+
+
+@pytest.mark.parametrize("point, message", [({"a": 0.0}, "exactly a, b"), ({"a": 11.0, "b": 0.0}, "outside")])
+def test_bad_reference_points(tmp_path, point, message):
+    with pytest.raises(ConfigError, match=message):
+        bo.optimise(quadratic, BOUNDS, 4, 2, tmp_path / "h.parquet", given=[point])
+
+
+def test_reference_points_leave_room_for_the_initial_ones(tmp_path):
+    with pytest.raises(ConfigError, match="1 reference point"):
+        bo.optimise(quadratic, BOUNDS, 2, 2, tmp_path / "h.parquet", given=[{"a": 0.0, "b": 0.0}])

@@ -84,3 +84,26 @@ def test_emg_summary_rms_and_share():
     assert rows["sol"]["rms_activation_pct"] == pytest.approx(15.0)  # mean over sides of 30 and 0
     assert rows["ta"]["share_pct"] == pytest.approx(40.0)
     assert rows["ta"]["trials"] == 2
+
+
+def _pair(off, t_off, on, t_on):
+    return {"outcome_without": off, "standing_without": t_off, "outcome_with": on, "standing_with": t_on}
+
+
+def test_paired_push_test_counts_mcnemar_and_standing_gain():
+    pairs = ([_pair("fell", 2.0, "stood", 5.0)] * 6 + [_pair("stood", 5.0, "stood", 5.0)] * 2
+             + [_pair("fell", 2.0, "fell", 3.0), _pair("fell", 3.0, "fell", 3.0)])
+    s = analysis.paired_outcomes(pairs)
+    assert (s["pairs"], s["both_stood"], s["only_with"], s["only_without"], s["neither"]) == (10, 2, 6, 0, 2)
+    assert s["mcnemar_p"] == pytest.approx(2 * 0.5 ** 6)  # exact two-sided: 6 of 6 discordant one way
+    diff = np.array([3.0] * 6 + [0, 0, 1, 0])
+    assert s["standing_gain_mean"] == pytest.approx(diff.mean())
+    half = 2.262157 * diff.std(ddof=1) / np.sqrt(10)  # t(0.975, 9)
+    assert (s["standing_gain_low"], s["standing_gain_high"]) == pytest.approx((diff.mean() - half, diff.mean() + half))
+
+
+def test_paired_push_test_without_discordant_pairs_or_with_one_pair():
+    s = analysis.paired_outcomes([_pair("stood", 5.0, "stood", 5.0)])
+    assert s["mcnemar_p"] == 1.0 and s["standing_gain_mean"] == 0.0 and np.isnan(s["standing_gain_low"])
+    s = analysis.paired_outcomes([_pair("diverged", 1.0, "fell", 2.0), _pair("fell", 1.0, "fell", 1.5)])
+    assert (s["neither"], s["only_with"], s["only_without"]) == (2, 0, 0)

@@ -75,6 +75,8 @@ def test_exo_on_runs_with_the_tuned_gains_and_exo_off_without(study):
     gains = json.loads((study / "results/exo/best_gains.json").read_text())
     history = pq.read_table(study / "results/exo/bo_history.parquet").to_pylist()
     assert len(history) == 3 and max(r["objective"] for r in history) == history[-1]["best_so_far"]
+    assert [r["phase"] for r in history] == ["given", "initial", "ei"]
+    assert [history[0][k] for k in ("kp_e", "kd_e", "kp_t", "w")] == [0.0] * 4  # the zero-torque reference
     best = max(history, key=lambda r: r["objective"])
     assert gains["kp_e"] == best["kp_e"] and gains["torque_limit"] == 60.0
     on = pq.read_table(study / "results/trials/condition=exo_on/shard-0.parquet").to_pylist()[0]
@@ -85,7 +87,11 @@ def test_exo_on_runs_with_the_tuned_gains_and_exo_off_without(study):
     assert on_changes["push"]["directions_deg"] == off_changes["push"]["directions_deg"]
     torque = pq.read_table(study / "results/frames/condition=exo_on/shard-0.parquet", columns=["exo_torque"])
     assert all(len(t) == 2 for t in torque["exo_torque"].to_pylist())
-    assert any(abs(x) > 0 for t in torque["exo_torque"].to_pylist() for x in t)
+    applied = any(abs(x) > 0 for t in torque["exo_torque"].to_pylist() for x in t)
+    assert applied == (best["phase"] != "given")  # torque unless the zero-torque reference won
+    paired = (study / "results/figures/push_paired.csv").read_text().splitlines()
+    assert paired[0].startswith("pairs,both_stood,only_with,only_without,neither,mcnemar_p")
+    assert paired[1].startswith("1,")
 
 
 def test_database_and_query(study):

@@ -134,6 +134,7 @@ def exo_tuning_params(wildcards):
         "seeds": seeds,
         "duration": t["duration"],
         "push": t.get("push"),
+        "reference": t.get("reference"),
     }
     return json.dumps(tuning, sort_keys=True)
 

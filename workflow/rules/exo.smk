@@ -46,10 +46,12 @@ rule push_test:
         frames=push_test_files("frames"),
         muscles_sql="workflow/sql/push_muscles.sql",
         outcomes_sql="workflow/sql/push_outcomes.sql",
+        pairs_sql="workflow/sql/push_pairs.sql",
     output:
         success_png="results/figures/push_success.png",
         success_pdf="results/figures/push_success.pdf",
         success="results/figures/push_success.csv",
+        paired="results/figures/push_paired.csv",
         glutei_png="results/figures/push_glutei.png",
         glutei_pdf="results/figures/push_glutei.pdf",
         glutei="results/figures/push_glutei.csv",

@@ -115,6 +115,10 @@ properties:
           workers: {type: integer, minimum: 1, default: 2}
           push:
             type: [object, "null"]
+          reference:
+            type: [object, "null"]
+            description: gains evaluated before the search (every bound's parameter), e.g. the zero-torque device
+            additionalProperties: {type: number}
       push_test:
         type: object
         additionalProperties: false

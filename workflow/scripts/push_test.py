@@ -15,7 +15,10 @@ success = [
     for r in sorted(outcomes, key=lambda r: r["condition"] != p.without)
 ]
 write_frame_atomic(pl.DataFrame(success), o.success)
-figures.save(figures.success_rates(success), o.success_png, o.success_pdf)
+pairs = database.run_sql_file(con, i.pairs_sql, names).to_dicts()
+paired = analysis.paired_outcomes(pairs)
+write_frame_atomic(pl.DataFrame([paired]), o.paired)
+figures.save(figures.push_success(success, pairs, paired), o.success_png, o.success_pdf)
 
 profile = load_profile_file(p.model)
 glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]

@@ -32,6 +32,7 @@ with open(snakemake.log[0], "a") as log:  # noqa: F821
         seed=t["seed"],
         workers=snakemake.threads,  # noqa: F821
         log=log,
+        reference=t.get("reference"),
     )
 gains = {**t["device"], **bo.best(rows, list(t["bounds"]))}
 atomic_write(o.best, lambda tmp: Path(tmp).write_text(json.dumps(gains, indent=2, sort_keys=True)))
