@@ -26,8 +26,9 @@ conditions:
   pushed:
     # healthy, pushed at the pelvis three times in seeded horizontal directions, so that
     # a small study has falls for the contact-site figure (measured on MyoFullBody, 0.2 s
-    # pushes: at 80 N seeds 1 and 2 stood; 150 N and 250 N felled them at the first push)
-    trials: 4
+    # pushes: at 80 N seeds 1 and 2 stood; 150 N and 250 N felled them at the first push);
+    # the push test below adds its own falls
+    trials: 2
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
   # the push test: the same seeds and pushes without and with the hip exoskeleton, paired by
   # seed (90 N: at 120 N all 4 fell with and without it; at 90 N about 1 in 4 stands, so 4
@@ -63,14 +64,14 @@ exoskeleton:
 # Standing duration of HBC against baselines (hbc/baselines.py): the same model, cost and
 # seeded start states; a trial ends at the limit or 1 s after a fall. The paper's limit is
 # 60 s (config/paper.yaml), but one 60 s HBC trial that stands takes about 20 min on a core
-# here (1167 s measured), so the default study stops at 15 s. SAC (stable-baselines3) learns
+# here (1167 s measured), so the default study stops at 10 s. SAC (stable-baselines3) learns
 # on the muscle controls with reward −cost within `sac.timesteps` decisions (every 10 ms);
 # measured 25-50 ms a step here, so the default budget is a few minutes and far short of
 # learning to stand (config/paper.yaml: 10⁶ steps, 20 trials).
 baselines:
   controllers: [hbc, posture, passive, sac]
   trials: 2
-  duration: 15.0
+  duration: 10.0
   sac: {timesteps: 4000, episode_seconds: 5.0, learning_starts: 1000, seed: 0}
 
 analysis:

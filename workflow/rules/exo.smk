@@ -6,6 +6,8 @@ rule tune_exo:
         "results/logs/tune_exo.log",
     benchmark:
         "results/benchmarks/tune_exo.tsv"
+    # first among ready jobs: exo_on's shards wait for it, the other shards fill the cores later
+    priority: 10
     conda:
         "../../envs/hbc.yaml"
     threads: EXO["tuning"]["workers"]
