@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .records import atomic_write  # noqa: E402
@@ -183,6 +184,7 @@ def bo_history(rows: list[dict]):
     for r in rows:
         if r["phase"] == "given":
             ax.axhline(r["objective"], color="0.5", lw=0.8, ls="--")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("iteration")
     ax.set_ylabel("objective: −cumulative cost (mean of trials)")
     ax.legend(fontsize=8)
