@@ -206,7 +206,7 @@ def wilson(successes: int, n: int, z: float = 1.959964) -> dict:
     return {"rate": p, "ci_low": max(0.0, centre - half), "ci_high": min(1.0, centre + half)}
 
 
-def paired_outcomes(pairs: list[dict], z: float = 0.95) -> dict:
+def paired_outcomes(pairs: list[dict], level: float = 0.95) -> dict:
     """Paired push test (rows: outcome_without, outcome_with, standing_without, standing_with
     per seed): the four outcome counts, the exact McNemar p-value on the discordant pairs and
     the mean paired difference in standing time (with − without) with its t interval."""
@@ -220,7 +220,7 @@ def paired_outcomes(pairs: list[dict], z: float = 0.95) -> dict:
     n = len(diff)
     mean = float(diff.mean()) if n else float("nan")
     if n > 1:
-        half = stats.t.ppf(0.5 + z / 2, n - 1) * diff.std(ddof=1) / np.sqrt(n)
+        half = stats.t.ppf(0.5 + level / 2, n - 1) * diff.std(ddof=1) / np.sqrt(n)
     else:
         half = float("nan")
     return {"pairs": n, "both_stood": int(stood.all(axis=1).sum()), "only_with": only_with,

@@ -194,7 +194,7 @@ def bo_history(rows: list[dict]):
 def push_success(rows: list[dict], pairs: list[dict], paired: dict):
     """Left: success rate per condition (rows: condition, trials, stood, rate, ci_low,
     ci_high). Right: each seed's standing time without against with the exoskeleton
-    (pairs from analysis.paired_outcomes' input, paired its summary)."""
+    (pairs: the rows given to analysis.paired_outcomes, paired: what it returned)."""
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(8, 3.8))
     x = np.arange(len(rows))
     rate = np.array([r["rate"] for r in rows])
