@@ -27,15 +27,14 @@ def main():
     ap.add_argument("--fps", type=float, default=30.0)
     a = ap.parse_args()
     trial = load_trial(a.trial, a.results)
-    model, profile, _ = build(trial.row["model"], a.model_path)
     print(f"{a.trial}: {trial.time[-1]:.2f} s recorded, {os.cpu_count()} cores, MUJOCO_GL={os.environ['MUJOCO_GL']}")
     timings = {}
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, open(os.devnull, "w") as quiet:
         for muscles in ("none", "all"):
             model, profile, _ = build(trial.row["model"], a.model_path)  # render settings change the model
             start = time.perf_counter()
             n = render(trial, model, profile, f"{tmp}/{muscles}.mp4", View(muscles=muscles), fps=a.fps,
-                       log=open(os.devnull, "w"))
+                       log=quiet)
             timings[muscles] = time.perf_counter() - start
             print(f"muscles {muscles:4s}: {n} frames in {timings[muscles]:6.1f} s ({n / timings[muscles]:5.1f} frames/s)")
     print(f"ratio with tendons / without: {timings['all'] / timings['none']:.2f}")
