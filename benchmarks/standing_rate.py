@@ -24,7 +24,7 @@ def one(model, model_path, seed, duration, overrides):
     m, profile, _ = build(model, model_path)
     config = effective_config(profile.raw.get("settings"), apply_overrides({"planner": {"threads": 1}}, overrides))
     result = run_trial(m, profile, config, seed, duration)
-    row = summarise(result, profile.name, Condition(), {}, seed, duration, config)
+    row = summarise(result, profile, Condition(), {}, seed, duration, config)
     return {k: row[k] for k in ("model", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
                                 "contact_body_part", "wall_time", "config_hash")}
 

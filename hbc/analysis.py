@@ -154,17 +154,21 @@ def balance_regions(df, forward, mass: float, bin_size: float) -> tuple[dict, li
 
 
 def contact_sites(df, forward) -> tuple[dict, list[dict]]:
-    """Counts of body parts at the contact event per condition, and contact positions (mm)."""
+    """Counts of body parts at the contact event per cause of the fall (quiet standing or
+    pushed), and each fall's contact position (mm) and impact (rows of contact_sites.sql)."""
     starts = _start_centroids(df)
     counts: dict[str, dict[str, int]] = {}
     positions = []
     for row in df.iter_rows(named=True):
-        counts.setdefault(row["condition"], {})
-        counts[row["condition"]][row["contact_body_part"]] = counts[row["condition"]].get(row["contact_body_part"], 0) + 1
+        cause, part = row["perturbation"], row["contact_body_part"]
+        counts.setdefault(cause, {})
+        counts[cause][part] = counts[cause].get(part, 0) + 1
         ap, ml = to_body_frame(np.array([row["contact_x"], row["contact_y"]]), starts[row["trial_id"]][1], forward) * 1e3
-        positions.append({"condition": row["condition"], "trial_id": row["trial_id"], "body": row["contact_body"],
-                          "part": row["contact_body_part"], "clinical_region": CLINICAL_REGION.get(row["contact_body_part"]),
-                          "ap": float(ap), "ml": float(ml), "fall_duration": row["fall_duration"]})
+        positions.append({"condition": row["condition"], "perturbation": cause, "trial_id": row["trial_id"],
+                          "body": row["contact_body"], "part": part, "clinical_region": CLINICAL_REGION.get(part),
+                          "ap": float(ap), "ml": float(ml), "fall_duration": row["fall_duration"],
+                          "contact_force": row["contact_force"], "contact_force_bw": row["contact_force_bw"],
+                          "impact_velocity_z": row["impact_velocity_z"], "fall_direction": row["fall_direction"]})
     return counts, positions
 
 

@@ -36,7 +36,7 @@ def evaluate(controller: str, model_name: str, model_path, seeds: list[int], dur
         log.write(f"{controller} trial {n}/{len(seeds)}: seed {seed}\n")
         result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
                            controls=controls)
-        rows.append(summarise(result, profile.name, condition, applied, seed, duration, config))
+        rows.append(summarise(result, profile, condition, applied, seed, duration, config))
         wall = time.perf_counter() - start
         log.write(f"{controller} trial {n}/{len(seeds)} seed {seed}: {rows[-1]['outcome']}, standing "
                   f"{rows[-1]['standing_time']:.2f} s; {wall:.0f} s wall, ETA {wall / n * (len(seeds) - n):.0f} s\n")

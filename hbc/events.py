@@ -1,9 +1,11 @@
-"""Trial outcome and fall events from recorded frames.
+"""Trial outcome, fall events and the measures of a fall, from recorded frames and the
+non-foot ground touches of every physics step (hbc/impacts.py).
 
 stood: no body part but the feet touched the ground and the CoM is inside the live
 support polygon at the end. A fall starts when the CoM leaves the polygon (the start of
 the outside stretch that leads to the contact) and ends at the contact event: the peak
-body–ground force of a non-foot body within `impact_window` s of its first touch.
+body–ground force of a non-foot body within `impact_window` s of the first non-foot touch,
+found on every physics step.
 """
 
 from __future__ import annotations
@@ -12,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+DIRECTIONS = ("forward", "left", "backward", "right")
+
 
 @dataclass
 class FallEvents:
@@ -19,41 +23,74 @@ class FallEvents:
     fall_onset_time: float | None
     contact_time: float | None
     fall_duration: float | None
-    contact_frame: int | None
+    contact_index: int | None  # into the touch series
     standing_time: float  # time until the fall starts, or the whole trial
+    first_touch_time: float | None = None  # first non-foot touch
+    onset_frame: int | None = None
 
 
-def fall_events(time: np.ndarray, com_inside: np.ndarray, nonfoot_force: np.ndarray,
+def fall_events(time: np.ndarray, com_inside: np.ndarray, touch_time: np.ndarray, touch_force: np.ndarray,
                 diverged: bool = False, impact_window: float = 0.5) -> FallEvents:
+    """time, com_inside: per recorded frame. touch_time, touch_force: per physics step on which
+    a non-foot body touched the ground, the time and the largest such body's normal force."""
     time = np.asarray(time, float)
     inside = np.asarray(com_inside, bool)
-    force = np.asarray(nonfoot_force, float)
+    touch_time = np.asarray(touch_time, float)
+    touch_force = np.asarray(touch_force, float)
     end = float(time[-1]) if len(time) else 0.0
-    touched = np.flatnonzero(force > 0)
-    contact = None
-    if len(touched):
-        first = touched[0]
-        window = np.flatnonzero((time >= time[first]) & (time <= time[first] + impact_window))
-        contact = int(window[np.argmax(force[window])])
+    contact = first_touch = None
+    if len(touch_time):
+        first_touch = float(touch_time[0])
+        window = np.flatnonzero(touch_time <= first_touch + impact_window)
+        contact = int(window[np.argmax(touch_force[window])])
     if diverged:
         outcome = "diverged"
     elif contact is None and len(inside) and inside[-1]:
         return FallEvents("stood", None, None, None, None, end)
     else:
         outcome = "fell"
-    last = contact if contact is not None else len(time) - 1
+    contact_t = float(touch_time[contact]) if contact is not None else None
+    # the last frame at or before the contact event (or the end)
+    last = int(np.searchsorted(time, contact_t, side="right")) - 1 if contact_t is not None else len(time) - 1
     if last < 0:
-        return FallEvents(outcome, None, None, None, None, end)
+        return FallEvents(outcome, None, contact_t, None, contact, end, first_touch)
     was_inside = np.flatnonzero(inside[: last + 1])
     if len(was_inside) == 0:
         onset = 0
     elif was_inside[-1] < last:
         onset = int(was_inside[-1]) + 1
-    else:
-        onset = last if contact is not None else None
-    if onset is None:  # diverged while inside and untouched
+    elif contact_t is not None:  # a touch with the CoM still over the feet: the fall starts there
+        onset_t = contact_t
+        return FallEvents(outcome, onset_t, contact_t, 0.0, contact, onset_t, first_touch, last)
+    else:  # diverged while inside and untouched
         return FallEvents(outcome, None, None, None, None, end)
     onset_t = float(time[onset])
-    contact_t = float(time[contact]) if contact is not None else None
     duration = contact_t - onset_t if contact_t is not None else None
-    return FallEvents(outcome, onset_t, contact_t, duration, contact, onset_t)
+    return FallEvents(outcome, onset_t, contact_t, duration, contact, onset_t, first_touch, onset)
+
+
+def direction_class(angle_deg: float) -> str:
+    """forward (−45° ≤ angle < 45°), left (45° to 135°), backward, right (−135° to −45°)."""
+    return DIRECTIONS[int(((angle_deg + 45.0) % 360.0) // 90.0)]
+
+
+def fall_direction(com_xy: np.ndarray, centroid_xy: np.ndarray, heading: np.ndarray) -> float:
+    """Angle (degrees) of the CoM from the support centroid in the body's frame: 0 forward,
+    90 left, ±180 backward, −90 right. heading: the body's forward direction (unit, world x, y)."""
+    d = np.asarray(com_xy, float) - np.asarray(centroid_xy, float)
+    forward = np.asarray(heading, float)
+    left = np.array([-forward[1], forward[0]])
+    return float(np.degrees(np.arctan2(d @ left, d @ forward)))
+
+
+def feet_slide(support_points: np.ndarray) -> tuple[float, float]:
+    """How far the feet slid over frames (n, m, 3) of the support points, from the first frame:
+    the largest horizontal displacement of any point (m), and the change of the largest
+    horizontal distance between two points (m; positive: the feet moved apart)."""
+    xy = np.asarray(support_points, float)[..., :2]
+    moved = float(np.linalg.norm(xy - xy[0], axis=-1).max()) if len(xy) else 0.0
+
+    def spread(p):
+        return float(np.linalg.norm(p[:, None] - p[None], axis=-1).max())
+
+    return moved, (spread(xy[-1]) - spread(xy[0])) if len(xy) else 0.0

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from .errors import ConfigError, HbcError
+from .posture import pelvis_forward_local
 
 GAINS = ("kp_e", "kd_e", "kp_t", "kd_t", "w")
 SIDES = ("left", "right")
@@ -87,11 +88,7 @@ class ExoPolicy:
         forward = np.asarray(profile.forward, float)
         self.forward = forward / np.linalg.norm(forward)
         self.left = np.cross([0.0, 0.0, 1.0], self.forward)
-        ref = mujoco.MjData(model)
-        ref.qpos[:] = profile.q_ref
-        mujoco.mj_kinematics(model, ref)
-        # the pelvis-fixed direction that points forward in the natural posture
-        self.forward_local = ref.xmat[self.pelvis].reshape(3, 3).T @ self.forward
+        self.forward_local = pelvis_forward_local(model, profile)
 
     def tilt(self, pelvis_xmat: np.ndarray) -> np.ndarray:
         """Pelvis tilt (rad, anterior positive) from (n, 9) orientation matrices."""

@@ -81,24 +81,35 @@ def _contour(ax, region, **kw):
     ax.plot([], [], color=kw["color"], ls=kw["ls"], label=label)
 
 
+CAUSE_MARKERS = {"quiet": "o", "pushed": "^"}
+
+
 def contact_sites(parts: dict[str, dict[str, int]], positions: list[dict], clinical: list[dict], regions: list[str]):
-    """parts: condition -> region -> count; positions: dicts with condition, part, ap, ml (mm)."""
+    """parts: cause of the fall (quiet, pushed) -> region -> count; positions: dicts with
+    perturbation, part, ap, ml (mm)."""
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
     x = np.arange(len(regions))
     width = 0.8 / max(1, len(parts))
-    for i, (cond, counts) in enumerate(parts.items()):
+    for i, (cause, counts) in enumerate(parts.items()):
         total = max(1, sum(counts.values()))
-        axes[0].bar(x + i * width, [counts.get(r, 0) / total for r in regions], width,
-                    color=CONDITION_COLOURS[i % 6], label=f"{cond} (n={sum(counts.values())})")
+        bars = axes[0].bar(x + i * width, [counts.get(r, 0) / total for r in regions], width,
+                           color=CONDITION_COLOURS[i % 6], label=f"{cause} falls (n={sum(counts.values())})")
+        axes[0].bar_label(bars, labels=[str(counts.get(r, 0)) if counts.get(r, 0) else "" for r in regions],
+                          fontsize=6)
     axes[0].set_xticks(x + width * (len(parts) - 1) / 2, regions, rotation=45, ha="right")
-    axes[0].set_ylabel("share of simulated falls")
-    axes[0].set_title("simulated: body part at the contact event", fontsize=9)
-    axes[0].legend(fontsize=7)
+    axes[0].set_ylabel("share of simulated falls (count on bars)")
+    axes[0].set_title("simulated: body part at the contact event, by cause", fontsize=9)
+    if parts:
+        axes[0].legend(fontsize=7)
+    else:
+        axes[0].text(0.5, 0.5, "no falls", ha="center", va="center", transform=axes[0].transAxes)
     for i, part in enumerate(regions):
         pts = [p for p in positions if p["part"] == part]
-        if pts:
-            axes[1].scatter([p["ml"] for p in pts], [p["ap"] for p in pts], s=14, label=part,
-                            color=plt.cm.tab10(i % 10))
+        for cause, marker in CAUSE_MARKERS.items():
+            these = [p for p in pts if p["perturbation"] == cause]
+            if these:
+                axes[1].scatter([p["ml"] for p in these], [p["ap"] for p in these], s=14, marker=marker,
+                                label=f"{part} ({cause})", color=plt.cm.tab10(i % 10))
     axes[1].axhline(0, color="0.8", lw=0.5)
     axes[1].axvline(0, color="0.8", lw=0.5)
     axes[1].set_title("contact positions from the initial support centroid", fontsize=9)

@@ -51,3 +51,12 @@ class PostureKinematics:
             mujoco.mj_transmission(m, d)
             out[i] = d.actuator_length
         return out
+
+
+def pelvis_forward_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
+    """The pelvis-fixed direction that points along the profile's `forward` in the natural posture."""
+    ref = mujoco.MjData(model)
+    ref.qpos[:] = profile.q_ref
+    mujoco.mj_kinematics(model, ref)
+    forward = np.asarray(profile.forward, float)
+    return ref.xmat[profile.pelvis].reshape(3, 3).T @ (forward / np.linalg.norm(forward))

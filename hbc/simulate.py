@@ -10,24 +10,13 @@ import numpy as np
 from . import records
 from .config import HbcConfig, effective_config
 from .errors import HbcError
-from .events import fall_events
+from .events import direction_class, fall_direction, fall_events, feet_slide
 from .model import Condition, build
 from .trial import Progress, run_trial
 
 
 def trial_id(model: str, condition: str, seed: int) -> str:
     return f"{model}/{condition}/{seed}"
-
-
-def nonfoot_contact(frames, feet_parts=("foot",)):
-    """Per frame: the largest non-foot body–ground force and that contact."""
-    force = np.zeros(len(frames.time))
-    which = [None] * len(frames.time)
-    for i, contacts in enumerate(frames.contacts):
-        for c in contacts:
-            if c["part"] not in feet_parts and c["force"] >= force[i]:
-                force[i], which[i] = max(c["force"], 1e-12), c
-    return force, which
 
 
 def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
@@ -41,23 +30,58 @@ def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
     return changes
 
 
-def summarise(result, model_name: str, condition: Condition, applied: dict, seed: int,
+TOUCH_REGIONS = ("head", "pelvis", "hand")  # first touches recorded for hip-fracture and head-injury risk
+
+
+def fall_measures(result, profile) -> dict:
+    """The trial row's fall columns: events, contact event, impact measures, direction, slide."""
+    f, touches = result.frames, result.touches
+    ev = fall_events(np.array(f.time), np.array(f.com_inside, bool), touches.time, touches.force, result.diverged)
+    row = {"outcome": ev.outcome, "standing_time": ev.standing_time, "fall_onset_time": ev.fall_onset_time,
+           "contact_time": ev.contact_time, "fall_duration": ev.fall_duration,
+           "first_touch_time": ev.first_touch_time, "onset_to_touch": None}
+    if ev.first_touch_time is not None and ev.fall_onset_time is not None:
+        row["onset_to_touch"] = ev.first_touch_time - ev.fall_onset_time
+    contact = dict.fromkeys(("contact_body", "contact_body_part", "contact_x", "contact_y", "contact_z",
+                             "contact_force", "contact_force_bw", "impact_velocity_z", "impact_speed",
+                             "contact_com_vz"))
+    if ev.contact_index is not None:
+        k = ev.contact_index
+        body, first = touches.body[k], touches.first[touches.body[k]]
+        contact.update(
+            contact_body=touches.model.body(body).name, contact_body_part=profile.body_region[body],
+            contact_x=touches.pos[k][0], contact_y=touches.pos[k][1], contact_z=touches.pos[k][2],
+            contact_force=touches.force[k], contact_force_bw=touches.force[k] / result.body_weight,
+            impact_velocity_z=float(first.velocity[2]), impact_speed=float(np.linalg.norm(first.velocity)),
+            contact_com_vz=float(touches.com_velocity[k][2]))
+    row.update(contact)
+    for region in TOUCH_REGIONS:
+        t = touches.first_touch_time([b for b, r in enumerate(profile.body_region) if r == region])
+        row[f"{region}_touched"] = t is not None
+        row[f"{region}_touch_time"] = t
+    row["fall_direction_deg"] = row["fall_direction"] = None
+    if ev.onset_frame is not None:
+        centroids = np.array(f.support_centroid[: ev.onset_frame + 1])
+        live = np.flatnonzero(np.isfinite(centroids).all(axis=1))  # the last polygon with a point in contact
+        if len(live):
+            angle = fall_direction(f.com[ev.onset_frame][:2], centroids[live[-1]], f.heading[ev.onset_frame])
+            row["fall_direction_deg"], row["fall_direction"] = angle, direction_class(angle)
+    # the feet's slide up to the first non-foot touch (the whole trial when nothing else touched)
+    upto = len(f.time) if ev.first_touch_time is None else int(np.searchsorted(f.time, ev.first_touch_time, "right"))
+    row["foot_slide"], row["stance_spread_change"] = feet_slide(np.array(f.support_points[: max(upto, 1)]))
+    return row
+
+
+def summarise(result, profile, condition: Condition, applied: dict, seed: int,
               duration: float, config: HbcConfig) -> dict:
-    f = result.frames
-    force, which = nonfoot_contact(f)
-    ev = fall_events(np.array(f.time), np.array(f.com_inside, bool), force, result.diverged)
-    hit = which[ev.contact_frame] if ev.contact_frame is not None else None
+    """The trial's row (records.TRIAL_SCHEMA)."""
     p = config.planner
     return {
-        "trial_id": trial_id(model_name, condition.name, seed), "model": model_name,
+        "trial_id": trial_id(profile.name, condition.name, seed), "model": profile.name,
         "condition": condition.name,
         "condition_changes": json.dumps(condition_changes(condition, applied, seed), sort_keys=True),
-        "seed": seed, "duration": duration, "outcome": ev.outcome, "standing_time": ev.standing_time,
-        "fall_onset_time": ev.fall_onset_time, "contact_time": ev.contact_time,
-        "fall_duration": ev.fall_duration,
-        "contact_body": hit["body"] if hit else None, "contact_body_part": hit["part"] if hit else None,
-        "contact_x": hit["pos"][0] if hit else None, "contact_y": hit["pos"][1] if hit else None,
-        "contact_z": hit["pos"][2] if hit else None,
+        "perturbation": "pushed" if condition.push else "quiet",
+        "seed": seed, "duration": duration, **fall_measures(result, profile),
         "wall_time": result.wall_time, "sim_steps": result.steps,
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,
         "execution": p.execution, "rollout_timestep": p.rollout_timestep,
@@ -88,7 +112,7 @@ def simulate(model_name: str, condition: Condition, seed: int, duration: float, 
     progress = Progress(duration) if show_progress else None
     result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo,
                        stop_requested=stop_requested)
-    row = summarise(result, profile.name, condition, applied, seed, duration, config)
+    row = summarise(result, profile, condition, applied, seed, duration, config)
     meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist()}
     frames = records.with_metadata(records.frames_table(row["trial_id"], result.frames), meta)
     # frames first: a summary file on disk means the whole record is there

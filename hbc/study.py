@@ -60,7 +60,7 @@ def run_shard(model_name: str, condition: Condition, seeds: list[int], duration:
         log.write(f"trial {n}/{len(seeds)}: {profile.name}/{condition.name} seed {seed}\n")
         result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
                            push=condition.push, exo=condition.exo)
-        row = summarise(result, profile.name, condition, applied, seed, duration, config)
+        row = summarise(result, profile, condition, applied, seed, duration, config)
         rows.append(row)
         frame_tables.append(records.frames_table(row["trial_id"], result.frames))
         wall = time.perf_counter() - start

@@ -16,9 +16,10 @@ from .controller import LowLevelController
 from .errors import HbcError
 from .exo import ExoPolicy, Exoskeleton
 from .cost import BalanceCost, state_from_arrays, support_point_positions
+from .impacts import GroundTouches
 from .model import place_on_ground
 from .planner import MPPI
-from .posture import PostureKinematics
+from .posture import PostureKinematics, pelvis_forward_local
 from .profile import Profile
 from .push import Push
 from .rollout import Rollouts
@@ -46,6 +47,7 @@ class Frames:
     cost: list = field(default_factory=list)  # the balance cost of the frame's own state
     exo_torque: list = field(default_factory=list)  # (2,) N·m left, right; empty without exoskeleton
     exo_power: list = field(default_factory=list)  # (2,) W
+    heading: list = field(default_factory=list)  # (2,) the pelvis's forward direction (kept in memory only)
 
 
 @dataclass
@@ -55,6 +57,8 @@ class TrialResult:
     wall_time: float
     start_support_points: np.ndarray
     steps: int
+    touches: GroundTouches  # non-foot body–ground touches of every physics step
+    body_weight: float  # N
 
 
 def seeded_start(model, profile: Profile, rng: np.random.Generator, kin: PostureKinematics) -> mujoco.MjData:
@@ -78,7 +82,8 @@ def ground_body(model, contact) -> int:
 
 
 def ground_contacts(model, data, profile: Profile) -> list[dict]:
-    """Body–ground contacts, summed per body: body id, region, normal force, mean position."""
+    """Body–ground contacts, summed per body: body id, region, normal force, mean position.
+    The forces are those of the current state only after mj_step2 or mj_forward."""
     per_body: dict[int, list] = {}
     f6 = np.zeros(6)
     for i in range(data.ncon):
@@ -213,39 +218,47 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         target_length = kin.actuator_lengths(kin.target_qpos(result.mean[None, :nzp]))[0, ids]
         exo_target = exo_targets(result.mean[None])
 
-    def record():
+    touches = GroundTouches(model, profile)
+    forward_local = pelvis_forward_local(model, profile)
+
+    def heading(d) -> np.ndarray:
+        """The pelvis's forward direction, horizontal unit vector (world x, y)."""
+        f = (d.xmat[profile.pelvis].reshape(3, 3) @ forward_local)[:2]
+        return f / max(float(np.linalg.norm(f)), 1e-12)
+
+    def record_state():
+        """The frame's state, after mj_step1: positions, velocities, activations, CoM, cost."""
         mujoco.mj_subtreeVel(model, data)
-        contacts = ground_contacts(model, data, profile)
-        points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
-        hull, in_contact = support_polygon(profile, points, contacts, model)
         com = data.subtree_com[0].copy()
         frames.time.append(float(data.time))
         frames.com.append(com)
         frames.com_velocity.append(data.subtree_linvel[0, :2].copy())
-        frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
-        frames.com_inside.append(support.contains(hull, com[:2]))
-        frames.support_points.append(points)
-        frames.points_in_contact.append(in_contact)
+        frames.support_points.append(support_point_positions(profile, data.xpos[None], data.xmat[None])[0])
         frames.qpos.append(data.qpos.copy())
         frames.qvel.append(data.qvel.copy())
-        frames.muscle_force.append(data.actuator_force[ids].astype(np.float32))
         frames.activation.append(data.act[controller.act_adr].astype(np.float32))
-        frames.contacts.append(contacts)
         frames.plan_cost.append(best_cost)
         frames.cost.append(float(cost(state_from_arrays(profile, data.xpos[None], data.xmat[None],
                                                         data.subtree_com[None], data.qpos[None],
                                                         data.subtree_linvel[None, 0, :2]))[0]))
+        frames.heading.append(heading(data))
+
+    def record_forces():
+        """The same frame's forces, after mj_step2 (or mj_forward): MuJoCo computes actuator and
+        constraint forces there, for the state mj_step1 saw, before it integrates."""
+        contacts = ground_contacts(model, data, profile)
+        hull, in_contact = support_polygon(profile, frames.support_points[-1], contacts, model)
+        frames.contacts.append(contacts)
+        frames.points_in_contact.append(in_contact)
+        frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
+        frames.com_inside.append(support.contains(hull, frames.com[-1][:2]))
+        frames.muscle_force.append(data.actuator_force[ids].astype(np.float32))
         if policy:
             torque = data.actuator_force[policy.ids].copy()
             frames.exo_torque.append(torque.astype(np.float32))
-            frames.exo_power.append((torque * data.qvel[policy.dadr]).astype(np.float32))
+            frames.exo_power.append((torque * frames.qvel[-1][policy.dadr]).astype(np.float32))
 
-    feet = set(profile.feet)
     stop_at = np.inf
-
-    def touched_down() -> bool:
-        return any(ground_body(model, data.contact[i]) not in feet | {-1} for i in range(data.ncon))
-
     step = 0
     for step in range(nsteps):
         if stop_requested is not None and stop_requested():
@@ -256,8 +269,10 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         if planning and step % exec_steps == 0:
             plan()
         mujoco.mj_step1(model, data)
-        if step % frame_stride == 0:
-            record()
+        recording = step % frame_stride == 0
+        if recording:
+            record_state()
+        touching = touches.before_forces(data)
         if target_length is not None:
             data.ctrl[ids] = controller.control_data(target_length, data)
         elif controls == "passive":
@@ -268,19 +283,26 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
             data.ctrl[policy.ids] = policy.torque(data.qpos, data.qvel, data.xmat[profile.pelvis],
                                                   data.cvel[profile.pelvis, :3], *exo_target)[0]
         mujoco.mj_step2(model, data)
+        touches.after_forces(data)
+        if recording:
+            record_forces()
         if any(data.warning[w].number for w in _BAD) or not np.isfinite(data.qpos).all():
             diverged = True
             break
         if progress is not None:
             progress(data.time, best_cost)
-        if config.stop_after_fall >= 0 and stop_at == np.inf and step % frame_stride == 0 and touched_down():
-            stop_at = data.time + config.stop_after_fall
+        if touching and config.stop_after_fall >= 0 and stop_at == np.inf:
+            stop_at = touches.time[0] + config.stop_after_fall
         if data.time >= stop_at:
             break
     if not diverged:
         mujoco.mj_forward(model, data)
-        record()
+        record_state()
+        touches.before_forces(data)
+        touches.after_forces(data)
+        record_forces()
     if progress is not None:
         progress(data.time, best_cost, final=True)
     return TrialResult(frames=frames, diverged=diverged, wall_time=time.perf_counter() - start_wall,
-                       start_support_points=start_points, steps=step + 1)
+                       start_support_points=start_points, steps=step + 1, touches=touches,
+                       body_weight=mujoco.mj_getTotalmass(model) * float(np.linalg.norm(model.opt.gravity)))

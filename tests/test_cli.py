@@ -3,10 +3,13 @@ import subprocess
 import sys
 import time
 
+import mujoco
 import pyarrow.parquet as pq
 import pytest
+from replay import force_mismatch
 
 from hbc.cli import main
+from hbc.model import build
 
 FAST = ["--set", "planner.particles=4", "--set", "planner.horizon=0.02", "--set", "planner.top_k=2",
         "--set", "planner.execution=0.02"]
@@ -102,4 +105,25 @@ def test_a_fall_is_recorded_and_the_trial_stops_after_it(tmp_path):
     assert row["contact_z"] < 0.2
     frames = pq.read_table(tmp_path / "fall.frames.parquet", columns=["time", "com_inside"])
     last = frames.column("time").to_pylist()[-1]
-    assert last < 6 and last <= row["contact_time"] + 0.6 + 0.01  # stopped after the fall
+    assert last < 6 and last <= row["first_touch_time"] + 0.6 + 0.01  # stopped after the first touch
+    # the impact measures of the fall
+    assert row["perturbation"] == "quiet"
+    assert row["fall_onset_time"] < row["first_touch_time"] <= row["contact_time"] <= row["first_touch_time"] + 0.5
+    assert row["onset_to_touch"] == pytest.approx(row["first_touch_time"] - row["fall_onset_time"])
+    assert row["contact_force"] > 100
+    model, _, _ = build("myofullbody")
+    weight = mujoco.mj_getTotalmass(model) * 9.81
+    assert row["contact_force_bw"] == pytest.approx(row["contact_force"] / weight, rel=1e-3)
+    assert row["impact_velocity_z"] < 0 and row["impact_speed"] >= abs(row["impact_velocity_z"])
+    assert row["contact_com_vz"] < 0  # the body is still coming down at the peak
+    touched = [row[f"{r}_touch_time"] for r in ("head", "pelvis", "hand") if row[f"{r}_touched"]]
+    assert min(touched, default=row["first_touch_time"]) >= row["first_touch_time"]
+    for r in ("head", "pelvis", "hand"):
+        assert row[f"{r}_touched"] == (row[f"{r}_touch_time"] is not None)
+    assert row["fall_direction"] in ("forward", "backward", "left", "right")
+    assert -180 <= row["fall_direction_deg"] <= 180
+    assert row["foot_slide"] >= 0
+    # every frame's forces belong to its state
+    check = force_mismatch(out, tmp_path / "fall.frames.parquet")
+    assert check["body_frames"] > 1000
+    assert check["contact_share"] <= 0.01 and check["muscle_share"] <= 0.01, check

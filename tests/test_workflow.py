@@ -12,6 +12,7 @@ import duckdb
 import pyarrow.parquet as pq
 import pytest
 import yaml
+from replay import force_mismatch
 from workflow_util import ROOT, SNAKEMAKE, snakemake
 
 from hbc.study import trial_seed
@@ -108,6 +109,66 @@ def test_database_and_query(study):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["condition,n", "exo_off,1", "exo_on,1", "healthy,2", "injured,1"]
+
+
+@pytest.mark.parametrize("condition", ["healthy", "injured", "exo_off", "exo_on"])
+def test_shard_forces_belong_to_their_frames(study, condition):
+    """Replayed with mj_forward (with the condition's muscles, pushes and exoskeleton torque),
+    every frame's contact and muscle forces are the recorded ones."""
+    check = force_mismatch(study / f"results/trials/condition={condition}/shard-0.parquet",
+                           study / f"results/frames/condition={condition}/shard-0.parquet")
+    assert check["frames"] > 20 and check["body_frames"] >= check["frames"]
+    assert check["contact_share"] <= 0.01 and check["muscle_share"] <= 0.01, check
+
+
+def test_events_say_what_each_trial_was(study):
+    events = pq.read_table(study / "results/tables/events.parquet").to_pylist()
+    kinds = {e["condition"]: e["perturbation"] for e in events}
+    assert kinds == {"healthy": "quiet", "injured": "quiet", "exo_off": "pushed", "exo_on": "pushed"}
+    for column in ("contact_force_bw", "impact_velocity_z", "contact_com_vz", "onset_to_touch", "head_touched",
+                   "pelvis_touch_time", "hand_touched", "fall_direction", "foot_slide", "stance_spread_change"):
+        assert column in events[0]
+    assert all(e["foot_slide"] >= 0 for e in events)
+
+
+def _edit_hbc(workdir, module, edit):
+    """A copy of hbc in workdir (which `python -m snakemake` there imports first), with module edited."""
+    import shutil
+
+    dest = workdir / "hbc"
+    if not dest.exists():
+        shutil.copytree(ROOT / "hbc", dest, ignore=shutil.ignore_patterns("__pycache__"))
+    path = dest / module
+    path.write_text(edit(path.read_text()))
+
+
+@pytest.mark.parametrize("module, edit, reruns", [
+    # a change in what a trial does reruns every shard and everything after them
+    ("impacts.py", lambda s: s.replace("self.nonfoot[0] = False", "self.nonfoot[0] = bool(0)"), "shards"),
+    # a change to the figures reruns the figure rules only
+    ("figures.py", lambda s: s.replace("dpi=150", "dpi=151"), "figures"),
+    # a comment or docstring reruns nothing
+    ("trial.py", lambda s: s.replace('"""One seeded trial', '"""A seeded trial') + "\n# note\n", "nothing"),
+])
+def test_a_change_to_hbc_reruns_the_stages_it_feeds(study, module, edit, reruns):
+    hbc_copy = study / "hbc"
+    try:
+        _edit_hbc(study, module, lambda s: s)
+        assert planned_jobs(study) == []  # the copy itself changes nothing
+        _edit_hbc(study, module, edit)
+        jobs = {r for r, _ in planned_jobs(study)}
+    finally:
+        import shutil
+
+        shutil.rmtree(hbc_copy, ignore_errors=True)
+    figure_rules = {"com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg",
+                    "exo_bo_figure", "push_test", "standing_duration", "sac_training"}
+    if reruns == "shards":
+        assert {"simulate_shard", "tune_exo", "evaluate_baseline", "events", "database"} <= jobs
+    elif reruns == "figures":
+        assert jobs - {"all"} == figure_rules
+    else:
+        assert jobs == set()
 
 
 def test_nothing_to_do_after_a_run(study):

@@ -12,6 +12,7 @@ rule train_sac:
         mem_mb=sac_mem_mb,
         runtime=sac_runtime,
     params:
+        code=hbc_code("train_sac.py"),
         model=config["model"],
         model_path=config.get("model_path"),
         sac=json.dumps(BASELINES.get("sac", {}), sort_keys=True),
@@ -35,6 +36,7 @@ rule evaluate_baseline:
         mem_mb=baseline_mem_mb,
         runtime=baseline_runtime,
     params:
+        code=hbc_code("evaluate_baseline.py"),
         model=config["model"],
         model_path=config.get("model_path"),
         seeds=BASELINE_SEEDS,
@@ -64,6 +66,7 @@ rule standing_duration:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("standing_duration.py"),
         controllers=BASELINES.get("controllers", []),
         duration=BASELINES.get("duration"),
     script:
@@ -83,5 +86,7 @@ rule sac_training:
     resources:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
+    params:
+        code=hbc_code("sac_training.py"),
     script:
         "../scripts/sac_training.py"

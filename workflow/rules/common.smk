@@ -3,6 +3,7 @@ import math
 
 from snakemake.utils import min_version
 
+from hbc.code_version import code_version
 from hbc.config import effective_config, merged
 from hbc.errors import HbcError
 from hbc.model import model_xml_path
@@ -28,6 +29,12 @@ REFERENCE = ANALYSIS.get("reference_condition") or (
 )
 # the hip exoskeleton, its tuning and push test (optional)
 EXO = config.get("exoskeleton")
+
+
+def hbc_code(script):
+    """A version of the hbc code a rule's script runs (hbc/code_version.py): as a param, a
+    change to that code reruns the rule and what depends on it."""
+    return code_version(f"{workflow.basedir}/workflow/scripts/{script}")
 
 
 def condition_settings(condition):

@@ -12,5 +12,7 @@ rule database:
     resources:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
+    params:
+        code=hbc_code("database.py"),
     script:
         "../scripts/database.py"

@@ -16,5 +16,7 @@ rule events:
     resources:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
+    params:
+        code=hbc_code("events.py"),
     script:
         "../scripts/events.py"

@@ -15,6 +15,7 @@ rule tune_exo:
         mem_mb=tuning_mem_mb,
         runtime=tuning_runtime,
     params:
+        code=hbc_code("tune_exo.py"),
         model=config["model"],
         model_path=config.get("model_path"),
         tuning=exo_tuning_params,
@@ -38,6 +39,8 @@ rule exo_bo_figure:
     resources:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
+    params:
+        code=hbc_code("exo_bo_figure.py"),
     script:
         "../scripts/exo_bo_figure.py"
 
@@ -67,6 +70,7 @@ rule push_test:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("push_test.py"),
         without=EXO["push_test"]["without"],
         with_exo=EXO["push_test"]["with"],
         model=config["model"],

@@ -16,6 +16,7 @@ rule com_trajectories:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("com_trajectories.py"),
         reference=REFERENCE,
         examples=ANALYSIS["com_examples"],
         model=config["model"],
@@ -42,6 +43,7 @@ rule balance_region:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("balance_region.py"),
         reference=REFERENCE,
         settle=ANALYSIS["settle_time"],
         conditions=QUIET,
@@ -71,6 +73,7 @@ rule contact_sites:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("contact_sites.py"),
         model=config["model"],
     script:
         "../scripts/contact_sites.py"
@@ -94,6 +97,7 @@ rule rectus_femoris:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("rectus_femoris.py"),
         settle=ANALYSIS["settle_time"],
         conditions=QUIET,
         model=config["model"],
@@ -120,6 +124,7 @@ rule emg:
         mem_mb=analysis_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("emg.py"),
         settle=ANALYSIS["settle_time"],
         conditions=QUIET,
         model=config["model"],

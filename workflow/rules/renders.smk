@@ -13,6 +13,7 @@ rule renders:
         mem_mb=render_mem_mb,
         runtime=analysis_runtime,
     params:
+        code=hbc_code("renders.py"),
         picks=RENDER_PICKS,
         model_path=config.get("model_path"),
     script:

@@ -15,6 +15,7 @@ rule simulate_shard:
         mem_mb=shard_mem_mb,
         runtime=shard_runtime,
     params:
+        code=hbc_code("simulate_shard.py"),
         model=config["model"],
         model_path=config.get("model_path"),
         duration=config["duration"],

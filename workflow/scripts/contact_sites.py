@@ -1,4 +1,5 @@
-"""Body parts and positions at the contact event of falls, beside clinical impact sites."""
+"""Body parts and positions at the contact event of falls, quiet and pushed apart, beside
+clinical impact sites."""
 
 import polars as pl
 
@@ -11,5 +12,6 @@ forward = file_metadata(i.frames[0])["forward"]
 con = database.connect(i.trials, i.frames)
 counts, positions = analysis.contact_sites(database.run_sql_file(con, i.sql), forward)
 clinical = pl.read_csv(i.clinical).filter(pl.col("quantity") == "probability_of_impact").to_dicts()
-write_frame_atomic(pl.DataFrame(positions, schema_overrides={"fall_duration": pl.Float64}), o.data)
+floats = ("fall_duration", "contact_force", "contact_force_bw", "impact_velocity_z")
+write_frame_atomic(pl.DataFrame(positions, schema_overrides={c: pl.Float64 for c in floats}), o.data)
 figures.save(figures.contact_sites(counts, positions, clinical, [r for r in REGIONS if r != "foot"]), o.png, o.pdf)
