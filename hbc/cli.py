@@ -3,32 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import math
 import signal
 import sys
 
-import yaml
-
-from .config import apply_overrides, config_from_dict
+from .config import apply_overrides, config_from_dict, read_yaml
 from .errors import HbcError
 
 
 def _config(args):
-    values = {}
-    if args.config:
-        try:
-            with open(args.config) as fh:
-                values = yaml.safe_load(fh) or {}
-        except OSError as e:
-            raise HbcError(f"cannot read config {args.config}: {e.strerror}") from None
-        except yaml.YAMLError as e:
-            raise HbcError(f"config {args.config} is not valid YAML: {str(e).splitlines()[0]}") from None
+    values = (read_yaml(args.config, "config") or {}) if args.config else {}
     values = apply_overrides(values, args.set or [])
     config_from_dict(values)  # fail early on a bad value; the model's profile may add settings
     return values
 
 
 def _common(p):
-    p.add_argument("--model", default="myofullbody", help="model profile: myofullbody (default), ms-human-700")
+    p.add_argument("--model", help="model profile: myofullbody (default), ms-human-700")
     p.add_argument("--model-path", help="MJCF file of the model (required for ms-human-700)")
     p.add_argument("--profile", help="a profile YAML of your own, instead of the shipped one")
     p.add_argument("--config", help="YAML with controller/planner/cost settings (see hbc/config.py); "
@@ -81,13 +72,38 @@ def _render(args) -> None:
 
         raise no_gl_backend(e) from None
     from .model import build
+    from .records import writable
     from .render import load_trial, render, view_of
+
+    if not (math.isfinite(args.fps) and args.fps > 0):
+        raise HbcError(f"bad value --fps {args.fps}: must be a finite number > 0")
+    for name in ("width", "height"):
+        if not 16 <= getattr(args, name) <= 8192:
+            raise HbcError(f"bad value --{name} {getattr(args, name)}: must be 16 to 8192 pixels")
+    writable(args.out)
 
     trial = load_trial(args.trial, args.results)
     model, profile, _ = build(trial.row["model"], args.model_path, profile_path=args.profile)
     view = view_of(trial, args.muscles, width=args.width, height=args.height)
     n = render(trial, model, profile, args.out, view, fps=args.fps, at=args.time)
     print(f"{trial.row['trial_id']}: {n} frame{'s' if n != 1 else ''} -> {args.out}")
+
+
+def _query(args) -> None:
+    import duckdb
+
+    from .database import query
+
+    if args.max_rows < 1:
+        raise HbcError(f"bad value --max-rows {args.max_rows}: must be >= 1")
+    result = query(args.sql, args.results)
+    try:
+        if args.csv:
+            result.pl().write_csv(sys.stdout)
+        else:
+            result.show(max_rows=args.max_rows, max_width=10_000)
+    except duckdb.Error as e:
+        raise HbcError(f"query failed: {str(e).splitlines()[0]}") from None
 
 
 class _DeferredInterrupt:
@@ -109,13 +125,7 @@ def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
         if args.command == "query":
-            from .database import query
-
-            result = query(args.sql, args.results)
-            if args.csv:
-                result.pl().write_csv(sys.stdout)
-            else:
-                result.show(max_rows=args.max_rows, max_width=10_000)
+            _query(args)
             return 0
         if args.command == "render":
             _render(args)
@@ -139,6 +149,10 @@ def main(argv=None) -> int:
                   + f" ({row['wall_time']:.1f} s wall) -> {args.out}")
         elif args.command == "bench":
             from .bench import run_bench
+            from .simulate import check_duration, check_seed
+
+            check_duration(args.duration)
+            check_seed(args.seed)
 
             run_bench(args.model, values, args.model_path, args.profile, args.duration, args.seed)
     except HbcError as e:

@@ -5,8 +5,12 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
+
+import yaml
 
 from .errors import ConfigError
 
@@ -56,7 +60,10 @@ class HbcConfig:
         return dataclasses.asdict(self)
 
     def digest(self) -> str:
-        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:16]
+        """A hash of the settings that shape results: the rollout thread count does not."""
+        values = self.to_dict()
+        del values["planner"]["threads"]
+        return hashlib.sha256(json.dumps(values, sort_keys=True).encode()).hexdigest()[:16]
 
     def validate(self) -> "HbcConfig":
         p, c = self.planner, self.controller
@@ -87,6 +94,51 @@ class HbcConfig:
 _SECTIONS = {"controller": ControllerConfig, "planner": PlannerConfig, "cost": CostWeights}
 
 
+def _number(key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"bad config value {key}={value!r}: expected a number")
+    if not math.isfinite(value):
+        raise ConfigError(f"bad config value {key}={value!r}: must be a finite number")
+    return float(value)
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """YAML that refuses a key given twice in one mapping (the last would win silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                mark = key_node.start_mark
+                raise ConfigError(f"key {key!r} given twice (line {mark.line + 1}, column {mark.column + 1})")
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
+def read_yaml(path, what: str, mapping: bool = True):
+    """A YAML file hbc reads (configs, profiles): one line naming what is wrong, with the
+    line and column where YAML can tell."""
+    try:
+        text = Path(path).read_bytes().decode("utf-8")
+    except OSError as e:
+        raise ConfigError(f"cannot read {what} {path}: {e.strerror}") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{what} {path} is not UTF-8 text (byte {e.start})") from None
+    try:
+        value = yaml.load(text, Loader=_StrictLoader)
+    except ConfigError as e:
+        raise ConfigError(f"{what} {path}: {e}") from None
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise ConfigError(f"{what} {path} is not valid YAML{where}: {problem}") from None
+    if mapping and value is not None and not isinstance(value, dict):
+        raise ConfigError(f"{what} {path}: expected a mapping at the top level, got a {type(value).__name__}")
+    return value
+
+
 def _build(cls, values: dict[str, Any], prefix: str):
     if not isinstance(values, dict):
         raise ConfigError(f"bad config value {prefix.rstrip('.')}: expected a mapping, got {values!r}")
@@ -103,9 +155,7 @@ def _build(cls, values: dict[str, Any], prefix: str):
             if isinstance(value, bool) or not isinstance(value, int):
                 raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected an integer")
         elif isinstance(default, float):
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected a number")
-            value = float(value)
+            value = _number(f"{prefix}{key}", value)
         elif isinstance(default, str) and not isinstance(value, str):
             raise ConfigError(f"bad config value {prefix}{key}={value!r}: expected a string")
         kwargs[key] = value
@@ -119,10 +169,7 @@ def config_from_dict(values: dict[str, Any] | None) -> HbcConfig:
         kwargs[name] = _build(cls, values.pop(name, {}) or {}, f"{name}.")
     for key in ("frame_rate", "stop_after_fall"):
         if key in values:
-            v = values.pop(key)
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                raise ConfigError(f"bad config value {key}={v!r}: expected a number")
-            kwargs[key] = float(v)
+            kwargs[key] = _number(key, values.pop(key))
     if values:
         known = [*_SECTIONS, "frame_rate", "stop_after_fall"]
         raise ConfigError(f"unknown config key {sorted(values)[0]} (known: {', '.join(known)})")

@@ -8,6 +8,7 @@ from pathlib import Path
 import duckdb
 
 from .errors import HbcError
+from .records import verify_parquet
 
 
 def _source(files) -> str:
@@ -28,8 +29,16 @@ def create_views(con: duckdb.DuckDBPyConnection, trials, frames) -> duckdb.DuckD
     return con
 
 
+# DuckDB reads a damaged page without noticing: files given by name are checked first
+REBUILD = "rm {path} && snakemake --cores 2"
+
+
 def connect(trials, frames, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
-    """A connection with the views over these files (lists of paths, or globs)."""
+    """A connection with the views over these files (lists of paths, whose page checksums are
+    verified first, or globs)."""
+    for files in (trials, frames):
+        if not isinstance(files, (str, Path)):
+            verify_parquet(files, REBUILD)
     return create_views(duckdb.connect(database), trials, frames)
 
 
@@ -39,6 +48,7 @@ def connect_results(results: str | Path = "results") -> duckdb.DuckDBPyConnectio
     for kind in ("trials", "frames"):
         if not any((results / kind).glob("**/*.parquet")):
             raise HbcError(f"no {kind} shards under {results / kind} (run the workflow first: snakemake --cores 2)")
+    results = results.resolve()
     return connect(str(results / "trials" / "**" / "*.parquet"), str(results / "frames" / "**" / "*.parquet"))
 
 
@@ -51,8 +61,42 @@ def run_sql_file(con: duckdb.DuckDBPyConnection, path: str | Path, params: dict 
         raise HbcError(f"query {path} failed: {str(e).splitlines()[0]}") from None
 
 
+# DESCRIBE, SHOW, SUMMARIZE, WITH, VALUES and FROM-first queries all parse as SELECT
+READ_STATEMENTS = (duckdb.StatementType.SELECT,)
+
+
+def check_read_only(con: duckdb.DuckDBPyConnection, sql: str) -> None:
+    """One read statement, or an HbcError saying why not."""
+    if not sql.strip():
+        raise HbcError("query: the SQL is empty")
+    try:
+        statements = con.extract_statements(sql)
+    except duckdb.Error as e:
+        raise HbcError(f"query failed: {str(e).splitlines()[0]}") from None
+    if len(statements) != 1:
+        raise HbcError(f"query refused: one statement at a time, got {len(statements)}")
+    kind = statements[0].type
+    if kind not in READ_STATEMENTS:
+        raise HbcError(f"query refused: {kind.name} is not a read; only SELECT, WITH, DESCRIBE, SHOW and "
+                       "SUMMARIZE run here")
+
+
+def lock_down(con: duckdb.DuckDBPyConnection, readable: Path) -> None:
+    """From here on the connection reads files under `readable` only, loads no extension and
+    cannot change its settings back."""
+    folder = str(readable.resolve()).replace("'", "''").rstrip("/") + "/"
+    for setting in (f"allowed_directories = ['{folder}']", "enable_external_access = false",
+                    "autoinstall_known_extensions = false", "autoload_known_extensions = false",
+                    "lock_configuration = true"):
+        con.execute(f"SET {setting}")
+
+
 def query(sql: str, results: str | Path = "results"):
+    """A read-only query over the study's views: one SELECT-like statement, reading nothing
+    outside the results folder."""
+    check_read_only(duckdb.connect(), sql)
     con = connect_results(results)
+    lock_down(con, Path(results))
     try:
         return con.sql(sql)
     except duckdb.Error as e:

@@ -46,7 +46,7 @@ def condition_by_name(name: str) -> Condition:
 
 
 def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
-    spec = raw_profile["model"] or {}
+    spec = raw_profile.get("model") or {}  # how to find the model; --model-path replaces it
     name = raw_profile["name"]
     if path is not None:
         p = Path(path)
@@ -126,9 +126,12 @@ def apply_condition(model: mujoco.MjModel, profile: Profile, condition: Conditio
 def build(profile_name: str = "myofullbody", path=None, condition: Condition | None = None,
           profile_path: str | None = None, *, weld_root: bool = False):
     """(model, profile, applied changes) for a trial."""
-    raw = load_profile_file(profile_path or profile_name)
+    raw = load_profile_file(profile_path or profile_name or "myofullbody")
+    if profile_path and profile_name and raw["name"] != profile_name:
+        raise HbcError(f"--model {profile_name} but the profile {profile_path} is for {raw['name']!r}: "
+                       "give one of them, or both for the same model")
     condition = condition or Condition()
-    model = load_model(profile_path or profile_name, path, weld_root=weld_root, exo=condition.exo)
+    model = load_model(profile_path or profile_name or "myofullbody", path, weld_root=weld_root, exo=condition.exo)
     profile = resolve(raw, model)
     if not weld_root:  # a welded copy has no root to lean
         profile = balanced(model, profile)

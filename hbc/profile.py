@@ -14,12 +14,11 @@ from typing import Any
 
 import mujoco
 import numpy as np
-import yaml
 
 from .errors import ProfileError
 
 REGIONS = ("head", "trunk", "pelvis", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
-_REQUIRED = ("name", "model", "bodies", "support_points", "planned_joints", "posture", "start",
+_REQUIRED = ("name", "bodies", "support_points", "planned_joints", "posture", "start",
              "muscles", "emg_muscles", "hip_flexion", "regions")
 
 
@@ -40,10 +39,13 @@ def load_profile_file(name_or_path: str | Path) -> dict[str, Any]:
             raise ProfileError(f"unknown model or profile {text!r} (known: {', '.join(builtin_profiles())}, or a .yaml path)")
         if not source.is_file():
             raise ProfileError(f"{where}: file not found")
+    from .config import read_yaml
+    from .errors import ConfigError
+
     try:
-        raw = yaml.safe_load(source.read_text())
-    except yaml.YAMLError as e:
-        raise ProfileError(f"{where}: not valid YAML ({str(e).splitlines()[0]})") from None
+        raw = read_yaml(source, "profile")
+    except ConfigError as e:
+        raise ProfileError(str(e)) from None
     if not isinstance(raw, dict):
         raise ProfileError(f"{where}: expected a mapping at the top level")
     for key in _REQUIRED:
@@ -124,6 +126,10 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
             raise ProfileError(f"profile {where}: bodies.{key} missing")
     head = _id(model, "body", b["head"], where)
     pelvis = _id(model, "body", b["pelvis"], where)
+    if head == pelvis:  # C_R would be the constant 300 · (1 − 0)
+        raise ProfileError(f"profile {where}: bodies.head and bodies.pelvis are the same body {b['head']!r}; "
+                           "the rotation cost needs the head-minus-pelvis direction (a model without a head: "
+                           "point head at the top of the trunk)")
     feet = tuple(_id(model, "body", n, where) for n in b["feet"])
 
     points = []

@@ -6,6 +6,7 @@ from __future__ import annotations
 import glob
 import json
 import os
+import socket
 import tempfile
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -103,25 +104,90 @@ def with_metadata(table: pa.Table, meta: dict[str, object]) -> pa.Table:
     return table.replace_schema_metadata({**(table.schema.metadata or {}), **encoded})
 
 
-def atomic_write(path: str | os.PathLike, write) -> None:
-    """write(tmp_path) to a temporary file beside path, then rename it to path. Temporary
-    files of the same path left by a killed writer are removed first."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    for stale in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
-        stale.unlink(missing_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
+HOST = socket.gethostname()
+
+
+def umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _writer_gone(tmp: Path, prefix: str) -> bool:
+    """Whether the writer of a temporary file (named prefix + host.pid.random.tmp) has died:
+    only a writer on this host can be checked; any other's file is left alone."""
+    host, _, rest = tmp.name[len(prefix): -len(".tmp")].rpartition(".")[0].rpartition(".")
+    if not host:  # not named by a writer that says who it is
+        return True
+    if host != HOST or not rest.isdigit():
+        return False
     try:
-        write(tmp)
-        os.replace(tmp, path)
+        os.kill(int(rest), 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        pass
+    return False
+
+
+def atomic_write(path: str | os.PathLike, write) -> None:
+    """write(tmp_path) to a temporary file beside path, then rename it to path, with the mode
+    the umask gives a new file. Temporary files of the same path left by a writer that died
+    are removed first; a live writer's are left alone."""
+    atomic_writes([(path, write)])
+
+
+def atomic_writes(items) -> None:
+    """atomic_write for several (path, write) at once: every file is written in full before
+    the first is renamed, so a failed write leaves all the old files as they were."""
+    temps = []
+    try:
+        for path, write in items:
+            path = Path(path)
+            if path.is_dir():
+                raise HbcError(f"cannot write {path}: it is a folder")
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+            except (FileExistsError, NotADirectoryError):
+                raise HbcError(f"cannot write {path}: a part of its folder is a file") from None
+            prefix = f".{path.name}."
+            for stale in path.parent.glob(f"{glob.escape(prefix)}*.tmp"):
+                if _writer_gone(stale, prefix):
+                    stale.unlink(missing_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f"{prefix}{HOST}.{os.getpid()}.", suffix=".tmp", dir=path.parent)
+            os.close(fd)
+            temps.append((tmp, path))
+            write(tmp)
+            os.chmod(tmp, 0o666 & ~umask())
+        for tmp, path in temps:
+            os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        for tmp, _ in temps:
+            Path(tmp).unlink(missing_ok=True)
         raise
 
 
+def writable(path: str | os.PathLike) -> None:
+    """Fail now, before any work, if path cannot be written as a file."""
+    path = Path(path)
+    if path.is_dir():
+        raise HbcError(f"cannot write {path}: it is a folder")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise HbcError(f"cannot write {path}: {parent} is a file")
+            if not os.access(parent, os.W_OK | os.X_OK):
+                raise HbcError(f"cannot write {path}: {parent} is not writable")
+            return
+
+
+def parquet_writer(table: pa.Table):
+    """write(tmp) of a Parquet file with page checksums (read_table and verify_parquet check them)."""
+    return lambda tmp: pq.write_table(table, tmp, compression="zstd", write_page_checksum=True)
+
+
 def write_atomic(table: pa.Table, path: str | os.PathLike) -> None:
-    atomic_write(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
+    atomic_write(path, parquet_writer(table))
 
 
 def write_frame_atomic(frame, path: str | os.PathLike) -> None:
@@ -133,12 +199,40 @@ def write_frame_atomic(frame, path: str | os.PathLike) -> None:
 
 
 def read_table(path: str | os.PathLike) -> pa.Table:
+    """A Parquet file, its page checksums verified."""
     try:
-        return pq.read_table(path)
+        return pq.read_table(path, page_checksum_verification=True)
     except FileNotFoundError:
         raise HbcError(f"missing Parquet file: {path}") from None
     except (pa.ArrowInvalid, OSError) as e:
         raise HbcError(f"unreadable Parquet file {path}: {str(e).splitlines()[0]}") from None
+
+
+def check_footers(paths, rebuild: str) -> None:
+    """Existing files whose Parquet footer cannot be read (a truncated write, say) are named
+    with how to rebuild them; this reads the footers only, so it is cheap at any scale."""
+    for path in paths:
+        if not os.path.exists(path):
+            continue
+        try:
+            pq.read_metadata(path)
+        except (pa.ArrowInvalid, OSError) as e:
+            raise HbcError(f"damaged Parquet file {path} ({str(e).splitlines()[0]}); "
+                           f"rebuild it: {rebuild.format(path=path)}") from None
+
+
+def verify_parquet(paths, rebuild: str | None = None) -> None:
+    """Read every page of every file, checking its checksum (batch by batch, so memory stays
+    small); the first damaged file is named, with how to rebuild it."""
+    for path in paths:
+        try:
+            for _ in pq.ParquetFile(path, page_checksum_verification=True).iter_batches(batch_size=4096):
+                pass
+        except FileNotFoundError:
+            raise HbcError(f"missing Parquet file: {path}") from None
+        except (pa.ArrowInvalid, OSError) as e:
+            how = f"; rebuild it: {rebuild.format(path=path)}" if rebuild else ""
+            raise HbcError(f"damaged Parquet file {path} ({str(e).splitlines()[0]}){how}") from None
 
 
 def file_metadata(path: str | os.PathLike) -> dict[str, object]:

@@ -24,7 +24,7 @@ from PIL import Image, ImageDraw, ImageFont  # noqa: E402
 
 from . import support  # noqa: E402
 from .errors import HbcError, no_gl_backend  # noqa: E402
-from .records import atomic_write, frames_path, read_table  # noqa: E402
+from .records import atomic_write, frames_path, metadata, read_table  # noqa: E402
 
 TRAIL_RGBA = (1.0, 0.45, 0.0, 1.0)
 POLYGON_RGBA = (0.1, 0.7, 0.2, 1.0)
@@ -99,10 +99,15 @@ def load_trial(trial: str, results: str | Path = "results") -> Trial:
     """A trial by its id from the workflow's results, or an `hbc simulate` output file."""
     path = Path(trial)
     if path.suffix == ".parquet" and path.is_file():
-        rows = read_table(path).to_pylist()
+        summary, frames = read_table(path), read_table(frames_path(path))
+        ids = [metadata(t).get("record_id") for t in (summary, frames)]
+        if ids[0] != ids[1]:
+            raise HbcError(f"{path} and {frames_path(path).name} are not from the same run "
+                           f"(record ids {ids[0]} and {ids[1]}): simulate the trial again")
+        rows = summary.to_pylist()
         if not rows:
             raise HbcError(f"{path}: no trial in the file")
-        return _trial(rows[0], read_table(frames_path(path)).to_pylist(), str(path))
+        return _trial(rows[0], frames.to_pylist(), str(path))
     from .database import connect_results
 
     con = connect_results(results)

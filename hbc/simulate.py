@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import uuid
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ import numpy as np
 from . import records
 from .config import HbcConfig, effective_config
 from .errors import HbcError
-from .events import direction_class, fall_direction, fall_events, feet_slide
+from .events import MIN_DURATION, direction_class, fall_direction, fall_events, feet_slide
 from .model import Condition, build
 from .trial import Progress, run_trial
 
@@ -104,18 +105,36 @@ def frame_metadata(model, profile) -> dict:
 def simulate(model_name: str, condition: Condition, seed: int, duration: float, values: dict | None,
              out: str | Path, model_path=None, profile_path=None, show_progress: bool = True,
              stop_requested=None) -> dict:
-    """values: settings as a mapping (config file and --set); the profile's settings fill in."""
-    if duration <= 0:
-        raise HbcError(f"bad value --duration {duration}: must be > 0")
+    """values: settings as a mapping (config file and --set); the profile's settings fill in.
+    Writes out and its frames file together: both or neither, and both carry one record id."""
+    check_duration(duration)
+    check_seed(seed)
+    for path in (out, records.frames_path(out)):
+        records.writable(path)
     model, profile, applied = build(model_name, model_path, condition, profile_path)
     config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
     result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo,
                        stop_requested=stop_requested)
     row = summarise(result, profile, condition, applied, seed, duration, config)
-    meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist()}
+    meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist(),
+            "record_id": uuid.uuid4().hex}
     frames = records.with_metadata(records.frames_table(row["trial_id"], result.frames), meta)
-    # frames first: a summary file on disk means the whole record is there
-    records.write_atomic(frames, records.frames_path(out))
-    records.write_atomic(records.with_metadata(records.trial_table([row]), meta), out)
+    summary = records.with_metadata(records.trial_table([row]), meta)
+    records.atomic_writes([(records.frames_path(out), records.parquet_writer(frames)),
+                           (out, records.parquet_writer(summary))])
     return row
+
+
+SEED_MAX = 2**63 - 1  # seeds are stored as int64
+
+
+def check_duration(duration: float) -> None:
+    if not (np.isfinite(duration) and duration >= MIN_DURATION):
+        raise HbcError(f"bad value --duration {duration}: must be a finite number of seconds >= {MIN_DURATION} "
+                       "(the body settles onto the floor over its first ~30 ms)")
+
+
+def check_seed(seed: int) -> None:
+    if not (isinstance(seed, int) and 0 <= seed <= SEED_MAX):
+        raise HbcError(f"bad value --seed {seed}: must be an integer in [0, 2**63 - 1]")

@@ -73,8 +73,19 @@ def ground_gap(model, data, bodies) -> float:
     if not geoms:
         names = ", ".join(model.body(b).name for b in sorted(bodies))
         raise ProfileError(f"bodies {names} have no collision geoms to stand on")
-    floor = [g for g in range(model.ngeom) if model.geom_bodyid[g] == 0]
-    return min(mujoco.mj_geomDistance(model, data, f, g, 1.0, fromto) for f in floor for g in geoms)
+    # the floor: world geoms these can collide with (a decorative backdrop cannot)
+    pairs = [(f, g) for f in range(model.ngeom) if model.geom_bodyid[f] == 0 for g in geoms
+             if model.geom_contype[f] & model.geom_conaffinity[g] or model.geom_contype[g] & model.geom_conaffinity[f]]
+    if not pairs:
+        names = ", ".join(model.body(b).name for b in sorted(bodies))
+        raise ProfileError(f"no geom of the world can collide with bodies {names} (contype/conaffinity): no floor")
+    gap = min(mujoco.mj_geomDistance(model, data, f, g, FLOOR_REACH, fromto) for f, g in pairs)
+    if gap >= FLOOR_REACH:
+        raise ProfileError(f"the floor is out of reach: over {FLOOR_REACH:g} m from the model's feet")
+    return gap
+
+
+FLOOR_REACH = 10.0  # m: a model placed farther from its floor than this is an error
 
 
 def _bisect(f, lo: float, hi: float, what: str) -> float:

@@ -8,6 +8,7 @@ trials adds shards and leaves the old ones as they were.
 from __future__ import annotations
 
 import hashlib
+import math
 import sys
 import time
 from pathlib import Path
@@ -44,6 +45,10 @@ def condition_from_spec(name: str, spec: dict | None) -> Condition:
     scale = spec.get("muscle_force_scale") or {}
     if not isinstance(scale, dict):
         raise ConfigError(f"bad config value conditions.{name}.muscle_force_scale: expected a mapping")
+    for key, factor in scale.items():
+        if isinstance(factor, bool) or not isinstance(factor, (int, float)) or not (math.isfinite(factor) and factor >= 0):
+            raise ConfigError(f"bad config value conditions.{name}.muscle_force_scale.{key}={factor!r}: "
+                              "must be a finite number >= 0")
     push = Push.from_spec(f"conditions.{name}.push", spec["push"]) if spec.get("push") else None
     exo = Exoskeleton.from_spec(f"conditions.{name}.exo", spec["exo"]) if spec.get("exo") is not None else None
     return Condition(name, {str(k): v for k, v in scale.items()}, push, exo)
@@ -93,3 +98,99 @@ def shard_plan(study: dict) -> list[dict]:
             plan.append({"condition": name, "shard": k, "indices": idx,
                          "seeds": seeds_for(int(study["base_seed"]), key, idx)})
     return plan
+
+
+def reference_condition(study: dict) -> str:
+    """The condition others are drawn against: analysis.reference_condition, else healthy, else the first."""
+    names = list(study["conditions"])
+    return (study.get("analysis") or {}).get("reference_condition") or ("healthy" if "healthy" in names else names[0])
+
+
+def quiet_conditions(study: dict) -> list[str]:
+    """The conditions of the quiet-standing statistics: analysis.quiet_conditions, else those without pushes."""
+    given = (study.get("analysis") or {}).get("quiet_conditions")
+    return sorted(given or [c for c, spec in study["conditions"].items() if not spec.get("push")])
+
+
+def check_study(study: dict, config_files=()) -> dict:
+    """Everything about a study config that would fail only once its jobs run, checked before
+    any job starts (ConfigError, one line). Returns the model's raw profile."""
+    from .config import merged, read_yaml
+    from .events import MIN_DURATION
+    from .model import load_model, model_xml_path
+    from .profile import load_profile_file
+
+    for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
+        read_yaml(path, "study config")
+    conditions = study["conditions"]
+    for key, duration in (("duration", study["duration"]), ("baselines.duration",
+                                                            (study.get("baselines") or {}).get("duration", 1.0))):
+        if not (math.isfinite(duration) and duration >= MIN_DURATION):
+            raise ConfigError(f"bad config value {key}={duration!r}: must be a finite number of seconds "
+                              f">= {MIN_DURATION} (the body settles onto the floor over its first ~30 ms)")
+    if reference_condition(study) not in conditions:
+        raise ConfigError(f"analysis.reference_condition: no condition named {reference_condition(study)!r}")
+    for c in quiet_conditions(study):
+        if c not in conditions:
+            raise ConfigError(f"analysis.quiet_conditions: no condition named {c!r}")
+    raw = load_profile_file(study["model"])
+    model_xml_path(raw, study.get("model_path"))
+    exo = study.get("exoskeleton")
+    muscle_names, body_names = set(), set()
+    for name, spec in conditions.items():
+        effective_config(None, merged(study.get("settings"), spec.get("settings")))
+        if spec.get("exo") == "optimised":
+            if not exo:
+                raise ConfigError(f"conditions.{name}.exo is 'optimised' but the config has no exoskeleton section")
+            spec = {**spec, "exo": exo.get("device", {})}
+        condition = condition_from_spec(name, spec)
+        for key in condition.muscle_force_scale:
+            group, dot, side = key.partition(".")
+            if dot and (group not in raw["muscles"] or side not in ("left", "right")):
+                raise ConfigError(f"conditions.{name}.muscle_force_scale: the profile has no muscle group {key!r}")
+            if not dot:
+                muscle_names.add((name, key))
+        if condition.push:
+            late = [t for t in condition.push.times if t >= study["duration"]]
+            if late:
+                raise ConfigError(f"conditions.{name}.push: a push at {late[0]} s, at or after the trial's end "
+                                  f"(duration {study['duration']} s)")
+            if condition.push.body not in ("pelvis", "head"):
+                body_names.add((name, condition.push.body))
+    if exo:
+        _check_exoskeleton(exo, conditions)
+    if muscle_names or body_names:  # names only the model knows
+        model = load_model(study["model"], study.get("model_path"))
+        actuators = {model.actuator(i).name for i in range(model.nu)}
+        bodies = {model.body(i).name for i in range(model.nbody)}
+        for name, key in sorted(muscle_names):
+            if key not in actuators:
+                hint = f" (a muscle group needs its side: {key}.left or {key}.right)" if key in raw["muscles"] else ""
+                raise ConfigError(f"conditions.{name}.muscle_force_scale: the model has no muscle {key!r}{hint}")
+        for name, body in sorted(body_names):
+            if body not in bodies:
+                raise ConfigError(f"conditions.{name}.push.body: the model has no body {body!r} (or use pelvis, head)")
+    return raw
+
+
+def _check_exoskeleton(exo: dict, conditions: dict) -> None:
+    for role in ("without", "with"):
+        name = exo["push_test"][role]
+        if name not in conditions:
+            raise ConfigError(f"exoskeleton.push_test.{role}: no condition named {name!r}")
+    for gain, (lo, hi) in exo["bounds"].items():
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
+            raise ConfigError(f"exoskeleton.bounds.{gain}: [{lo}, {hi}] is not an interval (low <= high)")
+    t = exo["tuning"]
+    if t["initial"] > t["iterations"]:
+        raise ConfigError(f"exoskeleton.tuning: initial={t['initial']} is more than iterations={t['iterations']}")
+    if t.get("push"):
+        push = Push.from_spec("exoskeleton.tuning.push", t["push"])
+        if max(push.times) >= t["duration"]:
+            raise ConfigError(f"exoskeleton.tuning.push: a push at {max(push.times)} s, at or after the tuning "
+                              f"trials' end (duration {t['duration']} s)")
+    reference = t.get("reference")
+    if reference and set(reference) != set(exo["bounds"]):
+        raise ConfigError(f"exoskeleton.tuning.reference must give exactly the bounds' gains: {', '.join(exo['bounds'])}")
+    if reference and any(not lo <= reference[g] <= hi for g, (lo, hi) in exo["bounds"].items()):
+        raise ConfigError("exoskeleton.tuning.reference: outside the optimisation bounds")

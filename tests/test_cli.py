@@ -64,7 +64,7 @@ def test_same_seed_same_numbers_other_seed_other_start(tmp_path):
     rows = []
     for name, seed in (("a", 5), ("b", 5), ("c", 6)):
         out = tmp_path / f"{name}.parquet"
-        assert main(["simulate", "--quiet", "--seed", str(seed), "--duration", "0.02", "--out", str(out), *FAST]) == 0
+        assert main(["simulate", "--quiet", "--seed", str(seed), "--duration", "0.05", "--out", str(out), *FAST]) == 0
         rows.append(pq.read_table(tmp_path / f"{name}.frames.parquet").column("qpos").to_pylist())
     assert rows[0] == rows[1]
     assert rows[0][0] != rows[2][0]

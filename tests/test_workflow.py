@@ -171,6 +171,48 @@ def test_a_change_to_hbc_reruns_the_stages_it_feeds(study, module, edit, reruns)
         assert jobs == set()
 
 
+REFUSED = [
+    ("COPY (SELECT 'x' AS a) TO 'results/trials/condition=healthy/shard-0.parquet' (FORMAT parquet)",
+     "COPY is not a read"),
+    ("ATTACH 'results/hbc.duckdb' AS h", "ATTACH is not a read"),
+    ("CREATE OR REPLACE VIEW events AS SELECT 1", "CREATE is not a read"),
+    ("INSTALL httpfs", "LOAD is not a read"),
+    ("LOAD httpfs", "LOAD is not a read"),
+    ("SET enable_external_access = true", "SET is not a read"),
+    ("SELECT 1; COPY (SELECT 1) TO '/tmp/x.csv'", "one statement at a time"),
+    ("SELECT * FROM read_csv('/etc/passwd')", "/etc/passwd"),
+    ("SELECT * FROM read_parquet('{outside}')", "outside.parquet"),
+]
+
+
+@pytest.mark.parametrize("sql, message", REFUSED, ids=[m for _, m in REFUSED])
+def test_query_refuses_writes_and_reads_outside_the_results(study, tmp_path, capsys, monkeypatch, sql, message):
+    from hbc.cli import main
+
+    outside = tmp_path / "outside.parquet"
+    pq.write_table(pq.read_table(study / "results/trials/condition=healthy/shard-0.parquet"), outside)
+    shard = study / "results/trials/condition=healthy/shard-0.parquet"
+    before = shard.read_bytes()
+    monkeypatch.chdir(study)
+    assert main(["query", sql.format(outside=outside)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("hbc: error: query") and message in err, err
+    assert shard.read_bytes() == before and not (study / "h.duckdb").exists()
+
+
+def test_the_readme_queries_still_run(study, capsys, monkeypatch):
+    from hbc.cli import main
+
+    readme = (ROOT / "README.md").read_text()
+    queries = re.findall(r'^hbc query (?:--csv )?"(.*)"$', readme, flags=re.M)
+    assert len(queries) >= 4
+    monkeypatch.chdir(study)
+    for sql in queries + ["DESCRIBE events", "SHOW TABLES", "SUMMARIZE SELECT seed FROM trials",
+                          "WITH t AS (SELECT * FROM trials) SELECT count(*) FROM t"]:
+        assert main(["query", "--csv", sql]) == 0, (sql, capsys.readouterr().err)
+    capsys.readouterr()
+
+
 def test_nothing_to_do_after_a_run(study):
     assert planned_jobs(study) == []
 
@@ -214,6 +256,22 @@ def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
     ("analysis: {quiet_conditions: [nope]}", "no condition named 'nope'"),
     ("conditions: {exo_on: {trials: 1, exo: {kp: 3}}}", "unknown config key conditions.exo_on.exo.kp"),
     ("conditions: {pushed: {trials: 1, push: {times: [1], force: 10}}}", "duration"),
+    ("conditions: {injured: {trials: 1, muscle_force_scale: {recfem_x: 0.5}}}", "no muscle 'recfem_x'"),
+    ("conditions: {injured: {trials: 1, muscle_force_scale: {rectus_femoris: 0.5}}}", "needs its side"),
+    ("conditions: {injured: {trials: 1, muscle_force_scale: {rectus_femoris.left: .nan}}}",
+     "rectus_femoris.left=nan: must be a finite number"),
+    ("conditions: {pushed: {trials: 1, push: {times: [0.02], force: 10, duration: 0.01, body: wing}}}",
+     "no body 'wing'"),
+    ("conditions: {pushed: {trials: 1, push: {times: [5.0], force: 10, duration: 0.01}}}",
+     "at or after the trial's end"),
+    ("duration: .nan", "duration=nan"),
+    ("duration: 0.01", "settles onto the floor"),
+    ("exoskeleton: {push_test: {without: nope}}", "push_test.without: no condition named 'nope'"),
+    ("exoskeleton: {bounds: {kp_e: [200, 0]}}", "exoskeleton.bounds.kp_e: [200, 0] is not an interval"),
+    ("exoskeleton: {tuning: {initial: 5}}", "initial=5 is more than iterations=3"),
+    ("exoskeleton: {tuning: {reference: {kp_x: 0}}}", "reference must give exactly"),
+    ("exoskeleton: {tuning: {reference: {kp_e: 500}}}", "reference: outside the optimisation bounds"),
+    ("conditions: {healthy: {trials: 1}, healthy: {trials: 2}}", "key 'healthy' given twice (line 1"),
 ])
 def test_bad_config_fails_before_any_job(study, tmp_path, bad, message):
     extra = tmp_path / "bad.yaml"
@@ -221,6 +279,22 @@ def test_bad_config_fails_before_any_job(study, tmp_path, bad, message):
     r = snakemake(study, "-n", "--configfile", str(extra), check=False)
     assert r.returncode != 0
     assert message in r.stdout + r.stderr
+
+
+def test_a_truncated_shard_is_named_before_any_job_with_how_to_rebuild_it(study):
+    shard = study / "results/frames/condition=injured/shard-0.parquet"
+    data, stat = shard.read_bytes(), shard.stat()
+    try:
+        shard.write_bytes(data[: len(data) // 2])
+        r = snakemake(study, "-n", check=False)
+    finally:
+        shard.write_bytes(data)
+        os.utime(shard, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert r.returncode != 0
+    out = r.stdout + r.stderr
+    assert "damaged Parquet file results/frames/condition=injured/shard-0.parquet" in out
+    assert "rm results/frames/condition=injured/shard-0.parquet && snakemake --cores 2" in out
+    assert planned_jobs(study) == []
 
 
 def test_lint_and_format():

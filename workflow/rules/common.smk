@@ -5,12 +5,18 @@ from snakemake.utils import min_version
 
 from hbc.code_version import code_version
 from hbc.config import effective_config, merged
+from hbc.database import REBUILD
 from hbc.errors import HbcError
-from hbc.model import model_xml_path
-from hbc.profile import load_profile_file
+from hbc.records import check_footers
 from hbc import resources
 from snakemake.exceptions import WorkflowError
-from hbc.study import condition_from_spec, shard_plan, trial_seed
+from hbc.study import (
+    check_study,
+    quiet_conditions,
+    reference_condition,
+    shard_plan,
+    trial_seed,
+)
 
 min_version("9.0")
 
@@ -19,14 +25,9 @@ SHARDS = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
 CONDITIONS = list(config["conditions"])
 ANALYSIS = config["analysis"]
 # quiet standing statistics (balance region, muscle activity) leave pushed conditions out
-QUIET = sorted(
-    ANALYSIS.get("quiet_conditions")
-    or [c for c, spec in config["conditions"].items() if not spec.get("push")]
-)
+QUIET = quiet_conditions(config)
 # the condition others are drawn against (the healthy contour, the first CoM paths)
-REFERENCE = ANALYSIS.get("reference_condition") or (
-    "healthy" if "healthy" in CONDITIONS else CONDITIONS[0]
-)
+REFERENCE = reference_condition(config)
 # the hip exoskeleton, its tuning and push test (optional)
 EXO = config.get("exoskeleton")
 
@@ -44,41 +45,10 @@ def condition_settings(condition):
     )
 
 
-def check_study():
-    """Fail before any job starts: unknown model or profile, bad settings. Returns the
-    model's profile."""
-    try:
-        if REFERENCE not in CONDITIONS:
-            raise HbcError(
-                f"analysis.reference_condition: no condition named {REFERENCE!r}"
-            )
-        for c in QUIET:
-            if c not in CONDITIONS:
-                raise HbcError(f"analysis.quiet_conditions: no condition named {c!r}")
-        raw = load_profile_file(config["model"])
-        model_xml_path(raw, config.get("model_path"))
-        groups = raw["muscles"]
-        for name, spec in config["conditions"].items():
-            effective_config(None, condition_settings(name))
-            if spec.get("exo") == "optimised":
-                if not EXO:
-                    raise HbcError(
-                        f"conditions.{name}.exo is 'optimised' but the config has no exoskeleton section"
-                    )
-                spec = {**spec, "exo": EXO.get("device", {})}
-            condition_from_spec(name, spec)
-            for key in spec.get("muscle_force_scale", {}):
-                group, _, side = key.partition(".")
-                if side and (group not in groups or side not in ("left", "right")):
-                    raise HbcError(
-                        f"conditions.{name}.muscle_force_scale: the profile has no muscle group {key!r}"
-                    )
-    except HbcError as e:
-        raise WorkflowError(f"hbc: error: {e}") from None
-    return raw
-
-
-PROFILE = check_study()
+try:  # everything that would fail only at job time fails now, in one line
+    PROFILE = check_study(config, workflow.configfiles)
+except HbcError as e:
+    raise WorkflowError(f"hbc: error: {e}") from None
 
 
 def shard_files(kind, conditions=None):
@@ -87,6 +57,12 @@ def shard_files(kind, conditions=None):
         for c, k in SHARDS
         if conditions is None or c in conditions
     ]
+
+
+try:  # a shard cut short (a full disk, a copy that stopped) is named before any job starts
+    check_footers(shard_files("trials") + shard_files("frames"), REBUILD)
+except HbcError as e:
+    raise WorkflowError(f"hbc: error: {e}") from None
 
 
 def shard_seeds(wildcards):
