@@ -11,6 +11,9 @@ from snakemake.utils import validate
 configfile: config.get("study", "config/config.yaml")
 
 
+report: "workflow/report/workflow.rst"
+
+
 validate(config, "workflow/schemas/config.schema.yaml")
 
 
@@ -21,6 +24,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/database.smk"
 include: "workflow/rules/renders.smk"
 include: "workflow/rules/baselines.smk"
+include: "workflow/rules/claims.smk"
 
 
 if config.get("exoskeleton"):
@@ -38,6 +42,7 @@ rule all:
         rules.rectus_femoris.output,
         rules.emg.output,
         rules.database.output,
+        rules.claims.output,
         rules.renders.output,
         exo_outputs(),
         baseline_outputs(),

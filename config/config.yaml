@@ -19,6 +19,7 @@ conditions:
     trials: 6
   injured:
     trials: 6
+    seed_key: healthy         # the healthy trials' seeds: each injured trial is paired with one
     # left rectus femoris at 30 % of its force capacity: the paper restricts its
     # force-generating capacity (after Unuvar et al. 2023) without giving the factor;
     # 0.3 is a marked loss of function that still leaves the knee extensors working

@@ -19,6 +19,7 @@ conditions:
     trials: 2800
   injured:
     trials: 1280
+    seed_key: healthy          # paired with the first 1,280 healthy trials by seed
     muscle_force_scale: {rectus_femoris.left: 0.3}
 
   exo_off:

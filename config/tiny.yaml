@@ -13,6 +13,7 @@ conditions:
     trials: 2
   injured:
     trials: 1
+    seed_key: healthy
     muscle_force_scale: {rectus_femoris.left: 0.3}
   exo_off:
     trials: 1

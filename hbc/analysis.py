@@ -103,7 +103,7 @@ def muscle_selection(muscles: list[str], groups: dict, wanted: dict[str, list[tu
     return [index[m] + 1 for m in names], within
 
 
-def _start_centroids(df) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+def start_centroids(df) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """trial_id -> (initial support polygon, its centroid) from a start_points column."""
     out = {}
     for tid, pts in df.select("trial_id", "start_points").drop_nulls().unique("trial_id").iter_rows():
@@ -116,7 +116,7 @@ def com_paths(df, forward) -> tuple[list[dict], "object"]:
     """CoM paths in mm from the initial support centroid (rows of com_paths.sql)."""
     import polars as pl
 
-    starts = _start_centroids(df)
+    starts = start_centroids(df)
     paths, parts = [], []
     for (tid,), g in df.group_by("trial_id", maintain_order=True):
         hull, c = starts[tid]
@@ -136,7 +136,7 @@ def com_paths(df, forward) -> tuple[list[dict], "object"]:
 def balance_regions(df, forward, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
     """Per condition, the highest-density CoM region (mm, AP/ML from each trial's initial
     support centroid) over all frames of standing trials (rows of standing_com.sql)."""
-    starts = _start_centroids(df)
+    starts = start_centroids(df)
     regions, rows = {}, []
     for (cond,), g in df.group_by("condition", maintain_order=True):
         rel = []
@@ -156,7 +156,7 @@ def balance_regions(df, forward, mass: float, bin_size: float) -> tuple[dict, li
 def contact_sites(df, forward) -> tuple[dict, list[dict]]:
     """Counts of body parts at the contact event per cause of the fall (quiet standing or
     pushed), and each fall's contact position (mm) and impact (rows of contact_sites.sql)."""
-    starts = _start_centroids(df)
+    starts = start_centroids(df)
     counts: dict[str, dict[str, int]] = {}
     positions = []
     for row in df.iter_rows(named=True):

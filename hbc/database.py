@@ -49,7 +49,11 @@ def connect_results(results: str | Path = "results") -> duckdb.DuckDBPyConnectio
         if not any((results / kind).glob("**/*.parquet")):
             raise HbcError(f"no {kind} shards under {results / kind} (run the workflow first: snakemake --cores 2)")
     results = results.resolve()
-    return connect(str(results / "trials" / "**" / "*.parquet"), str(results / "frames" / "**" / "*.parquet"))
+    con = connect(str(results / "trials" / "**" / "*.parquet"), str(results / "frames" / "**" / "*.parquet"))
+    claims = results / "tables" / "claims.csv"
+    if claims.is_file():  # the claims table, once the workflow has written it
+        con.execute(f"CREATE VIEW claims AS SELECT * FROM read_csv({_source(claims)}, header = true)")
+    return con
 
 
 def run_sql_file(con: duckdb.DuckDBPyConnection, path: str | Path, params: dict | None = None):

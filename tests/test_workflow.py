@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import duckdb
+import polars as pl
 import pyarrow.parquet as pq
 import pytest
 import yaml
@@ -19,7 +20,7 @@ from hbc.study import trial_seed
 
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
            "push_success", "push_glutei", "standing_duration", "sac_training"]
-ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders",
+ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders", "claims",
                   "rectus_femoris", "emg"}
 
 
@@ -162,7 +163,8 @@ def test_a_change_to_hbc_reruns_the_stages_it_feeds(study, module, edit, reruns)
 
         shutil.rmtree(hbc_copy, ignore_errors=True)
     figure_rules = {"com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg",
-                    "exo_bo_figure", "push_test", "standing_duration", "sac_training"}
+                    "exo_bo_figure", "push_test", "standing_duration", "sac_training",
+                    "claims"}  # the claims read the figures' per-trial tables
     if reruns == "shards":
         assert {"simulate_shard", "tune_exo", "evaluate_baseline", "events", "database"} <= jobs
     elif reruns == "figures":
@@ -211,6 +213,26 @@ def test_the_readme_queries_still_run(study, capsys, monkeypatch):
                           "WITH t AS (SELECT * FROM trials) SELECT count(*) FROM t"]:
         assert main(["query", "--csv", sql]) == 0, (sql, capsys.readouterr().err)
     capsys.readouterr()
+
+
+def test_the_claims_table_and_the_report(study, capsys, monkeypatch):
+    from hbc.claims import COLUMNS, CONTRADICTED, INCONCLUSIVE, SUPPORTED
+    from hbc.cli import main
+
+    claims = pl.read_csv(study / "results/tables/claims.csv")
+    assert tuple(claims.columns) == COLUMNS
+    assert set(claims["claim_id"]) == set(range(1, 11))
+    assert set(claims["verdict"]) <= {SUPPORTED, CONTRADICTED, INCONCLUSIVE}
+    injury = claims.filter(pl.col("claim_id").is_in([6, 7]))
+    assert injury["paired"].all()  # injured shares the healthy trials' seeds
+    monkeypatch.chdir(study)
+    assert main(["query", "--csv", "SELECT claim_id, verdict FROM claims ORDER BY claim_id"]) == 0
+    assert capsys.readouterr().out.splitlines()[1].startswith("1,")
+    r = snakemake(study, "--report", "results/report.html")
+    html = (study / "results/report.html").read_text()
+    assert r.returncode == 0 and "The claims table" in html
+    for figure in ("contact_sites", "balance_region", "push_success", "standing_duration"):
+        assert f"{figure}.png" in html
 
 
 def test_nothing_to_do_after_a_run(study):

@@ -53,7 +53,11 @@ rule standing_duration:
             "results/baselines/{c}.parquet", c=BASELINES.get("controllers", [])
         ),
     output:
-        png="results/figures/standing_duration.png",
+        png=report(
+            "results/figures/standing_duration.png",
+            caption="../report/standing_duration.rst",
+            category="Baselines",
+        ),
         pdf="results/figures/standing_duration.pdf",
         table="results/tables/standing_duration.csv",
     log:
@@ -77,7 +81,11 @@ rule sac_training:
     input:
         curve=rules.train_sac.output.curve,
     output:
-        png="results/figures/sac_training.png",
+        png=report(
+            "results/figures/sac_training.png",
+            caption="../report/sac_training.rst",
+            category="Baselines",
+        ),
         pdf="results/figures/sac_training.pdf",
     log:
         "results/logs/sac_training.log",

@@ -301,3 +301,22 @@ def baseline_outputs():
         else []
     )
     return [rules.standing_duration.output, *sac]
+
+
+# the claims table: quiet conditions with weakened muscles are compared with the reference
+INJURED = [
+    c
+    for c in QUIET
+    if c != REFERENCE and config["conditions"][c].get("muscle_force_scale")
+]
+
+
+def claims_inputs(wildcards):
+    inputs = study_records(wildcards)
+    if BASELINES:
+        inputs["baselines"] = expand(
+            "results/baselines/{c}.parquet", c=BASELINES["controllers"]
+        )
+    if EXO:
+        inputs["glutei"] = "results/figures/push_glutei.csv"
+    return inputs

@@ -28,7 +28,11 @@ rule exo_bo_figure:
     input:
         history=rules.tune_exo.output.history,
     output:
-        png="results/figures/exo_bo.png",
+        png=report(
+            "results/figures/exo_bo.png",
+            caption="../report/exo_bo.rst",
+            category="Exoskeleton",
+        ),
         pdf="results/figures/exo_bo.pdf",
     log:
         "results/logs/exo_bo_figure.log",
@@ -53,11 +57,19 @@ rule push_test:
         outcomes_sql="workflow/sql/push_outcomes.sql",
         pairs_sql="workflow/sql/push_pairs.sql",
     output:
-        success_png="results/figures/push_success.png",
+        success_png=report(
+            "results/figures/push_success.png",
+            caption="../report/push_success.rst",
+            category="Exoskeleton",
+        ),
         success_pdf="results/figures/push_success.pdf",
         success="results/figures/push_success.csv",
         paired="results/figures/push_paired.csv",
-        glutei_png="results/figures/push_glutei.png",
+        glutei_png=report(
+            "results/figures/push_glutei.png",
+            caption="../report/push_glutei.rst",
+            category="Exoskeleton",
+        ),
         glutei_pdf="results/figures/push_glutei.pdf",
         glutei="results/figures/push_glutei.csv",
     log:

@@ -3,7 +3,11 @@ rule com_trajectories:
         unpack(study_records),
         sql="workflow/sql/com_paths.sql",
     output:
-        png="results/figures/com_trajectories.png",
+        png=report(
+            "results/figures/com_trajectories.png",
+            caption="../report/com_trajectories.rst",
+            category="Quiet standing",
+        ),
         pdf="results/figures/com_trajectories.pdf",
         data="results/figures/com_trajectories.parquet",
     log:
@@ -29,7 +33,11 @@ rule balance_region:
         unpack(study_records),
         sql="workflow/sql/standing_com.sql",
     output:
-        png="results/figures/balance_region.png",
+        png=report(
+            "results/figures/balance_region.png",
+            caption="../report/balance_region.rst",
+            category="Quiet standing",
+        ),
         pdf="results/figures/balance_region.pdf",
         data="results/figures/balance_region.parquet",
         table="results/tables/balance_region.csv",
@@ -60,7 +68,11 @@ rule contact_sites:
         sql="workflow/sql/contact_sites.sql",
         clinical="data/reference/fall_impact_sites.csv",
     output:
-        png="results/figures/contact_sites.png",
+        png=report(
+            "results/figures/contact_sites.png",
+            caption="../report/contact_sites.rst",
+            category="Falls",
+        ),
         pdf="results/figures/contact_sites.pdf",
         data="results/figures/contact_sites.csv",
     log:
@@ -84,7 +96,11 @@ rule rectus_femoris:
         unpack(study_records),
         sql="workflow/sql/standing_muscles.sql",
     output:
-        png="results/figures/rectus_femoris.png",
+        png=report(
+            "results/figures/rectus_femoris.png",
+            caption="../report/rectus_femoris.rst",
+            category="Quiet standing",
+        ),
         pdf="results/figures/rectus_femoris.pdf",
         data="results/figures/rectus_femoris.csv",
     log:
@@ -111,7 +127,11 @@ rule emg:
         sql="workflow/sql/standing_muscles.sql",
         reference="data/reference/emg_quiet_standing.csv",
     output:
-        png="results/figures/emg.png",
+        png=report(
+            "results/figures/emg.png",
+            caption="../report/emg.rst",
+            category="Quiet standing",
+        ),
         pdf="results/figures/emg.pdf",
         data="results/figures/emg.csv",
     log:
