@@ -24,12 +24,20 @@ class LowLevelController:
         f = (c.kp * (target_length - length) - c.kd * velocity) / self.span
         return np.minimum(f, 0.0)
 
+    def demanded_activation(self, target_length, length, velocity) -> np.ndarray:
+        """The activation each muscle is asked for, unbounded: at or above 1 it is saturated."""
+        return muscle.demanded_activation(self.params, self.desired_force(target_length, length, velocity),
+                                          length, velocity)
+
+    def control_for(self, demanded, act) -> np.ndarray:
+        return muscle.control_for_activation(self.params, np.clip(demanded, 0.0, 1.0), act, self.timestep)
+
     def control(self, target_length, length, velocity, act) -> np.ndarray:
         """Controls in [0, 1] for every muscle; arrays (..., nmuscle)."""
-        f = self.desired_force(target_length, length, velocity)
-        a_star = muscle.activation_for_force(self.params, f, length, velocity)
-        return muscle.control_for_activation(self.params, a_star, act, self.timestep)
+        return self.control_for(self.demanded_activation(target_length, length, velocity), act)
 
-    def control_data(self, target_length, data: mujoco.MjData) -> np.ndarray:
-        return self.control(target_length, data.actuator_length[self.ids],
-                            data.actuator_velocity[self.ids], data.act[self.act_adr])
+    def control_data(self, target_length, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """Controls of one simulation, and the activation each muscle was asked for."""
+        demanded = self.demanded_activation(target_length, data.actuator_length[self.ids],
+                                            data.actuator_velocity[self.ids])
+        return self.control_for(demanded, data.act[self.act_adr]), demanded

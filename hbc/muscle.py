@@ -165,13 +165,18 @@ def dynamics(params: MuscleParams, ctrl: np.ndarray, act: np.ndarray) -> np.ndar
     return dctrl / np.maximum(MINVAL, tau)
 
 
-def activation_for_force(params: MuscleParams, force, length, velocity) -> np.ndarray:
-    """The activation in [0, 1] whose force at this length and velocity is `force`."""
+def demanded_activation(params: MuscleParams, force, length, velocity) -> np.ndarray:
+    """The activation whose force at this length and velocity is `force`, unbounded: above 1
+    the muscle cannot deliver the force (it is saturated)."""
     g = gain(params, length, velocity)
     b = bias(params, length)
     safe = np.where(g < -MINVAL, g, -1.0)
-    act = np.where(g < -MINVAL, (force - b) / safe, 0.0)
-    return np.clip(act, 0.0, 1.0)
+    return np.where(g < -MINVAL, (force - b) / safe, 0.0)
+
+
+def activation_for_force(params: MuscleParams, force, length, velocity) -> np.ndarray:
+    """The activation in [0, 1] whose force at this length and velocity is `force`."""
+    return np.clip(demanded_activation(params, force, length, velocity), 0.0, 1.0)
 
 
 def control_for_activation(params: MuscleParams, target, act, dt: float) -> np.ndarray:

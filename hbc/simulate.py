@@ -20,6 +20,11 @@ def trial_id(model: str, condition: str, seed: int) -> str:
     return f"{model}/{condition}/{seed}"
 
 
+def weakened(applied: dict[str, float]) -> tuple[str, ...]:
+    """The muscles a condition weakened (factor below 1), from its applied changes."""
+    return tuple(m for m, factor in applied.items() if factor < 1)
+
+
 def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
     """What the condition changed in this trial: muscle factors applied, pushes given."""
     changes = {"muscle_force_scale": applied}
@@ -83,6 +88,7 @@ def summarise(result, profile, condition: Condition, applied: dict, seed: int,
         "condition_changes": json.dumps(condition_changes(condition, applied, seed), sort_keys=True),
         "perturbation": "pushed" if condition.push else "quiet",
         "seed": seed, "duration": duration, **fall_measures(result, profile),
+        "weakened_saturation": result.weakened_saturation,
         "wall_time": result.wall_time, "sim_steps": result.steps,
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,
         "execution": p.execution, "rollout_timestep": p.rollout_timestep,
@@ -115,7 +121,7 @@ def simulate(model_name: str, condition: Condition, seed: int, duration: float, 
     config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
     result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo,
-                       stop_requested=stop_requested)
+                       stop_requested=stop_requested, weakened=weakened(applied))
     row = summarise(result, profile, condition, applied, seed, duration, config)
     meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist(),
             "record_id": uuid.uuid4().hex}

@@ -21,7 +21,7 @@ from .errors import ConfigError
 from .exo import Exoskeleton
 from .model import Condition, build
 from .push import Push
-from .simulate import frame_metadata, summarise
+from .simulate import frame_metadata, summarise, weakened
 from .trial import Progress, run_trial
 
 
@@ -64,7 +64,7 @@ def run_shard(model_name: str, condition: Condition, seeds: list[int], duration:
     for n, seed in enumerate(seeds, 1):
         log.write(f"trial {n}/{len(seeds)}: {profile.name}/{condition.name} seed {seed}\n")
         result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
-                           push=condition.push, exo=condition.exo)
+                           push=condition.push, exo=condition.exo, weakened=weakened(applied))
         row = summarise(result, profile, condition, applied, seed, duration, config)
         rows.append(row)
         frame_tables.append(records.frames_table(row["trial_id"], result.frames))

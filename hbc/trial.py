@@ -59,6 +59,8 @@ class TrialResult:
     steps: int
     touches: GroundTouches  # non-foot body–ground touches of every physics step
     body_weight: float  # N
+    # share of controlled steps on which a weakened muscle was asked for activation >= 1
+    weakened_saturation: float | None
 
 
 def seeded_start(model, profile: Profile, rng: np.random.Generator, kin: PostureKinematics) -> mujoco.MjData:
@@ -149,12 +151,14 @@ CONTROLS = ("hbc", "passive", "posture")
 def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
               progress: Callable | None = None, push: Push | None = None,
               exo: Exoskeleton | None = None, stop_requested: Callable[[], bool] | None = None,
-              controls: str | Callable[[mujoco.MjData], np.ndarray] = "hbc") -> TrialResult:
+              controls: str | Callable[[mujoco.MjData], np.ndarray] = "hbc",
+              weakened: tuple[str, ...] = ()) -> TrialResult:
     """stop_requested: polled every step; when it says so the trial raises KeyboardInterrupt
     there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo).
     controls: "hbc" (the planner over the low-level controller), the baselines "passive" (no
     muscle control) and "posture" (the low-level controller holding the natural posture,
-    no planner), or a policy of one's own: data -> muscle controls, called every step."""
+    no planner), or a policy of one's own: data -> muscle controls, called every step.
+    weakened: muscle actuators the condition weakened, whose saturation is counted."""
     if isinstance(controls, str) and controls not in CONTROLS:
         raise HbcError(f"unknown controls {controls!r} (known: {', '.join(CONTROLS)}, or a policy)")
     planning = controls == "hbc"
@@ -258,6 +262,10 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
             frames.exo_torque.append(torque.astype(np.float32))
             frames.exo_power.append((torque * frames.qvel[-1][policy.dadr]).astype(np.float32))
 
+    # positions in the controlled muscles of those the condition weakened
+    watched = np.flatnonzero(np.isin(ids, [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, m)
+                                           for m in weakened]))
+    saturated_steps = controlled_steps = 0
     stop_at = np.inf
     step = 0
     for step in range(nsteps):
@@ -274,7 +282,10 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
             record_state()
         touching = touches.before_forces(data)
         if target_length is not None:
-            data.ctrl[ids] = controller.control_data(target_length, data)
+            data.ctrl[ids], demanded = controller.control_data(target_length, data)
+            if len(watched):
+                saturated_steps += bool((demanded[watched] >= 1.0).any())
+                controlled_steps += 1
         elif controls == "passive":
             data.ctrl[ids] = 0.0
         else:
@@ -305,4 +316,5 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         progress(data.time, best_cost, final=True)
     return TrialResult(frames=frames, diverged=diverged, wall_time=time.perf_counter() - start_wall,
                        start_support_points=start_points, steps=step + 1, touches=touches,
+                       weakened_saturation=saturated_steps / controlled_steps if controlled_steps else None,
                        body_weight=mujoco.mj_getTotalmass(model) * float(np.linalg.norm(model.opt.gravity)))

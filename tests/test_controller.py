@@ -45,7 +45,7 @@ def test_controller_drives_a_welded_model_toward_a_target_posture(welded):
     mujoco.mj_forward(model, d)
     for _ in range(1000):
         mujoco.mj_step1(model, d)
-        d.ctrl[ctrl.ids] = ctrl.control_data(lengths, d)
+        d.ctrl[ctrl.ids] = ctrl.control_data(lengths, d)[0]
         mujoco.mj_step2(model, d)
     z = d.qpos[profile.planned_qpos]
     moved = [names.index(n) for n in ("knee_angle_r", "hip_flexion_r", "hip_flexion_l")]
@@ -53,3 +53,21 @@ def test_controller_drives_a_welded_model_toward_a_target_posture(welded):
     end_err = np.abs(target - z)[moved]
     assert (end_err < 0.5 * start_err).all(), (z[moved], target[moved])
     assert np.all((d.ctrl[ctrl.ids] >= 0) & (d.ctrl[ctrl.ids] <= 1))
+
+
+def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
+    import pyarrow.parquet as pq
+
+    from hbc.model import Condition
+    from hbc.simulate import simulate
+
+    fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
+    share = {}
+    for name, factor in (("healthy", None), ("injured", 0.3), ("gone", 0.001)):
+        scale = {"recfem_l": factor} if factor else {}
+        simulate("myofullbody", Condition(name, scale), 4, 0.1, fast, tmp_path / f"{name}.parquet", show_progress=False)
+        share[name] = pq.read_table(tmp_path / f"{name}.parquet").to_pylist()[0]["weakened_saturation"]
+    assert share["healthy"] is None
+    # standing asks tens of newtons of it: 30 % of about 2,200 N delivers that, 0.1 % cannot
+    assert share["injured"] == 0.0
+    assert share["gone"] > 0.5
