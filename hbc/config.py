@@ -19,6 +19,10 @@ from .errors import ConfigError
 class ControllerConfig:
     kp: float = 3000.0  # N per unit of length error normalised by the muscle's length range
     kd: float = 600.0  # N per (length range / s)
+    # the controller inverts the muscles as the condition left them (true), or as they were
+    # before it weakened them (false: the body under-delivers and the planner must make up
+    # for it through its rollouts)
+    knows_injury: bool = True
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,11 @@ from .config import ControllerConfig
 
 
 class LowLevelController:
-    def __init__(self, model: mujoco.MjModel, config: ControllerConfig, timestep: float):
-        self.params = muscle.MuscleParams.from_model(model)
+    def __init__(self, model: mujoco.MjModel, config: ControllerConfig, timestep: float,
+                 believed: muscle.MuscleParams | None = None):
+        """believed: the muscles the controller inverts, if not the model's own (a controller
+        that does not know of a condition's weakened muscles)."""
+        self.params = believed if believed is not None else muscle.MuscleParams.from_model(model)
         self.config = config
         self.timestep = timestep
         self.ids = self.params.ids

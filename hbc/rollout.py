@@ -29,13 +29,13 @@ def rollout_model(model: mujoco.MjModel, timestep: float) -> mujoco.MjModel:
 
 class Rollouts:
     def __init__(self, model: mujoco.MjModel, profile: Profile, config: HbcConfig, cost: BalanceCost,
-                 exo: ExoPolicy | None = None):
+                 exo: ExoPolicy | None = None, believed=None):
         p = config.planner
         self.model = rollout_model(model, p.rollout_timestep)
         self.profile = profile
         self.cost = cost
         self.steps = max(1, int(round(p.horizon / self.model.opt.timestep)))
-        self.controller = LowLevelController(self.model, config.controller, self.model.opt.timestep)
+        self.controller = LowLevelController(self.model, config.controller, self.model.opt.timestep, believed)
         self.batch = mujoco.batch.Batch(self.model, p.particles, nthread=p.threads, persistent=True)
         b = self.batch
         self.qpos, self.act, self.ctrl = b.bind("qpos"), b.bind("act"), b.bind("ctrl")

@@ -25,6 +25,18 @@ def weakened(applied: dict[str, float]) -> tuple[str, ...]:
     return tuple(m for m, factor in applied.items() if factor < 1)
 
 
+def believed_muscles(config: HbcConfig, applied: dict, condition: Condition, model_name, model_path, profile_path):
+    """The muscles the controller inverts: None (the model's own) unless the controller does
+    not know of the condition's weakened muscles; then those of the model before it weakened them."""
+    if config.controller.knows_injury or not weakened(applied):
+        return None
+    from .model import load_model
+    from .muscle import MuscleParams
+
+    return MuscleParams.from_model(load_model(profile_path or model_name or "myofullbody", model_path,
+                                              exo=condition.exo))
+
+
 def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
     """What the condition changed in this trial: muscle factors applied, pushes given."""
     changes = {"muscle_force_scale": applied}
@@ -121,7 +133,8 @@ def simulate(model_name: str, condition: Condition, seed: int, duration: float, 
     config = effective_config(profile.raw.get("settings"), values)
     progress = Progress(duration) if show_progress else None
     result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo,
-                       stop_requested=stop_requested, weakened=weakened(applied))
+                       stop_requested=stop_requested, weakened=weakened(applied),
+                       believed=believed_muscles(config, applied, condition, model_name, model_path, profile_path))
     row = summarise(result, profile, condition, applied, seed, duration, config)
     meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist(),
             "record_id": uuid.uuid4().hex}

@@ -21,7 +21,7 @@ from .errors import ConfigError
 from .exo import Exoskeleton
 from .model import Condition, build
 from .push import Push
-from .simulate import frame_metadata, summarise, weakened
+from .simulate import believed_muscles, frame_metadata, summarise, weakened
 from .trial import Progress, run_trial
 
 
@@ -60,11 +60,12 @@ def run_shard(model_name: str, condition: Condition, seeds: list[int], duration:
     """Run the shard's trials one after another and write its two files (frames first)."""
     model, profile, applied = build(model_name, model_path, condition, profile_path)
     config = effective_config(profile.raw.get("settings"), values)
+    believed = believed_muscles(config, applied, condition, model_name, model_path, profile_path)
     rows, frame_tables, start = [], [], time.perf_counter()
     for n, seed in enumerate(seeds, 1):
         log.write(f"trial {n}/{len(seeds)}: {profile.name}/{condition.name} seed {seed}\n")
         result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
-                           push=condition.push, exo=condition.exo, weakened=weakened(applied))
+                           push=condition.push, exo=condition.exo, weakened=weakened(applied), believed=believed)
         row = summarise(result, profile, condition, applied, seed, duration, config)
         rows.append(row)
         frame_tables.append(records.frames_table(row["trial_id"], result.frames))

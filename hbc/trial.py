@@ -152,13 +152,14 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
               progress: Callable | None = None, push: Push | None = None,
               exo: Exoskeleton | None = None, stop_requested: Callable[[], bool] | None = None,
               controls: str | Callable[[mujoco.MjData], np.ndarray] = "hbc",
-              weakened: tuple[str, ...] = ()) -> TrialResult:
+              weakened: tuple[str, ...] = (), believed=None) -> TrialResult:
     """stop_requested: polled every step; when it says so the trial raises KeyboardInterrupt
     there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo).
     controls: "hbc" (the planner over the low-level controller), the baselines "passive" (no
     muscle control) and "posture" (the low-level controller holding the natural posture,
     no planner), or a policy of one's own: data -> muscle controls, called every step.
-    weakened: muscle actuators the condition weakened, whose saturation is counted."""
+    weakened: muscle actuators the condition weakened, whose saturation is counted.
+    believed: the muscle parameters the low-level controllers invert, if not the model's own."""
     if isinstance(controls, str) and controls not in CONTROLS:
         raise HbcError(f"unknown controls {controls!r} (known: {', '.join(CONTROLS)}, or a policy)")
     planning = controls == "hbc"
@@ -170,9 +171,9 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
     data = seeded_start(model, profile, rng, kin)
 
     cost = BalanceCost(profile, config.cost, standing_height(model, profile))
-    controller = LowLevelController(model, config.controller, model.opt.timestep)
+    controller = LowLevelController(model, config.controller, model.opt.timestep, believed)
     policy = ExoPolicy(model, profile, exo) if exo else None
-    rollouts = Rollouts(model, profile, config, cost, policy)
+    rollouts = Rollouts(model, profile, config, cost, policy, believed)
     lo, hi = profile.planned_range.T
     sigma0 = profile.planned_sigma
     nzp = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton

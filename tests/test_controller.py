@@ -71,3 +71,23 @@ def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
     # standing asks tens of newtons of it: 30 % of about 2,200 N delivers that, 0.1 % cannot
     assert share["injured"] == 0.0
     assert share["gone"] > 0.5
+
+
+def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscle(tmp_path):
+    import pyarrow.parquet as pq
+
+    from hbc.model import Condition
+    from hbc.simulate import simulate
+
+    fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
+    rows = {}
+    for knows in (True, False):
+        values = {**fast, "controller": {"knows_injury": knows}}
+        out = tmp_path / f"{knows}.parquet"
+        simulate("myofullbody", Condition("gone", {"recfem_l": 0.001}), 4, 0.1, values, out, show_progress=False)
+        rows[knows] = pq.read_table(out).to_pylist()[0]
+    # knowing, it asks the weakened muscle for more than it can give; not knowing, it asks
+    # what the healthy muscle would need, and the body gets less
+    assert rows[True]["weakened_saturation"] > 0.5
+    assert rows[False]["weakened_saturation"] < 0.05
+    assert rows[True]["trial_id"] == rows[False]["trial_id"]
