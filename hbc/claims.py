@@ -40,12 +40,18 @@ def _rng(salt: int) -> np.random.Generator:
     return np.random.default_rng([2026, salt])
 
 
+# the fewest pairs for which Wilcoxon's exact two-sided signed-rank p can fall below 0.05,
+# and the fewest trials per group for Mann-Whitney's
+LEAST = {1: 6, 2: 4}
+
+
 def _n_for_power(effect: float, sd: float, groups: int = 1) -> int | None:
     """Pairs (groups=1) or trials per group (groups=2) for 80 % power of a two-sided 5 % test
-    of a mean effect of this size with this spread (normal approximation)."""
+    of a mean effect of this size with this spread (normal approximation, and never fewer
+    than the rank test needs to reach p < 0.05 at all)."""
     if not (np.isfinite(effect) and np.isfinite(sd)) or effect == 0:
         return None
-    return int(math.ceil(groups * ((Z_ALPHA + Z_POWER) * sd / abs(effect)) ** 2))
+    return max(LEAST[groups], int(math.ceil(groups * ((Z_ALPHA + Z_POWER) * sd / abs(effect)) ** 2)))
 
 
 def _row(claim_id, claim, metric, compared, **values) -> dict:

@@ -23,7 +23,9 @@ def test_paired_difference_finds_a_real_effect_and_sizes_the_study():
     assert r["p_value"] < 0.001 and r["n"] == 40
     d = a - b
     assert r["n_for_80_power"] == int(np.ceil(((1.959964 + 0.841621) * d.std(ddof=1) / d.mean()) ** 2))
-    assert 5 <= r["n_for_80_power"] <= 15  # about 8 pairs for an effect of one SD
+    assert 6 <= r["n_for_80_power"] <= 15  # about 8 pairs for an effect of one SD
+    huge = claims.paired_difference([10.0, 10.1, 9.9], [0.0, 0.1, 0.0])
+    assert huge["n_for_80_power"] == 6  # Wilcoxon cannot reach p < 0.05 with fewer pairs
     one = claims.paired_difference([1.0], [0.0])
     assert np.isnan(one["ci_low"]) and one["n_for_80_power"] is None  # no interval from one pair
 

@@ -71,6 +71,11 @@ def test_tiny_study_writes_every_output(study):
     assert trials == expected
     frames = pq.read_table(study / "results/frames/condition=healthy/shard-0.parquet", columns=["trial_id", "time"])
     assert frames.num_rows == round(cfg["duration"] * 500) + 1
+    # every output has the mode the umask gives (shareable on a cluster's filesystem)
+    mask = os.umask(0)
+    os.umask(mask)
+    modes = {f.stat().st_mode & 0o777 for f in (study / "results").rglob("*") if f.is_file()}
+    assert modes == {0o666 & ~mask}
 
 
 def test_exo_on_runs_with_the_tuned_gains_and_exo_off_without(study):
