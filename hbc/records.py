@@ -109,6 +109,14 @@ HOST = socket.gethostname()
 
 
 def umask() -> int:
+    """The process's umask: read from /proc where Linux has it (setting it to read it would,
+    for a moment, give another thread's new files mode 0666)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except OSError:
+        pass
     mask = os.umask(0)
     os.umask(mask)
     return mask
