@@ -123,15 +123,20 @@ def apply_condition(model: mujoco.MjModel, profile: Profile, condition: Conditio
     return applied
 
 
+def profile_source(profile_name: str | None, profile_path: str | None) -> str:
+    """What names the profile: a profile file of one's own, else a shipped name (MyoFullBody's by default)."""
+    return profile_path or profile_name or "myofullbody"
+
+
 def build(profile_name: str = "myofullbody", path=None, condition: Condition | None = None,
           profile_path: str | None = None, *, weld_root: bool = False):
     """(model, profile, applied changes) for a trial."""
-    raw = load_profile_file(profile_path or profile_name or "myofullbody")
+    raw = load_profile_file(profile_source(profile_name, profile_path))
     if profile_path and profile_name and raw["name"] != profile_name:
         raise HbcError(f"--model {profile_name} but the profile {profile_path} is for {raw['name']!r}: "
                        "give one of them, or both for the same model")
     condition = condition or Condition()
-    model = load_model(profile_path or profile_name or "myofullbody", path, weld_root=weld_root, exo=condition.exo)
+    model = load_model(profile_source(profile_name, profile_path), path, weld_root=weld_root, exo=condition.exo)
     profile = resolve(raw, model)
     if not weld_root:  # a welded copy has no root to lean
         profile = balanced(model, profile)

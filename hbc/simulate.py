@@ -30,11 +30,10 @@ def believed_muscles(config: HbcConfig, applied: dict, condition: Condition, mod
     not know of the condition's weakened muscles; then those of the model before it weakened them."""
     if config.controller.knows_injury or not weakened(applied):
         return None
-    from .model import load_model
+    from .model import load_model, profile_source
     from .muscle import MuscleParams
 
-    return MuscleParams.from_model(load_model(profile_path or model_name or "myofullbody", model_path,
-                                              exo=condition.exo))
+    return MuscleParams.from_model(load_model(profile_source(model_name, profile_path), model_path, exo=condition.exo))
 
 
 def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
