@@ -184,7 +184,7 @@ def sway_halves(com_mm: np.ndarray) -> tuple[float, float]:
 
 
 def balance_region_ratio(healthy: list[np.ndarray], injured: list[np.ndarray], mass: float, bin_mm: float,
-                         paired: bool) -> dict:
+                         paired: bool, names: tuple[str, str] = ("injured", "healthy")) -> dict:
     """Claim 5: the balance region shrinks with the injury: area ratio injured/healthy, with a
     bootstrap over trials (pairs when the two conditions share seeds)."""
     def area(trials):
@@ -211,26 +211,27 @@ def balance_region_ratio(healthy: list[np.ndarray], injured: list[np.ndarray], m
     if np.isfinite(se) and ratio > 0 and ratio != 1 and se > 0:
         need = int(math.ceil(n * ((Z_ALPHA + Z_POWER) * se / abs(math.log(ratio))) ** 2))
     return _row(5, "The balance region shrinks with left RF injury", f"area of the {mass:.0%} CoM density region",
-                "injured / healthy", value_a=area(injured), value_b=area(healthy), effect=ratio, effect_kind="ratio",
+                f"{names[0]} / {names[1]}", value_a=area(injured), value_b=area(healthy), effect=ratio,
+                effect_kind="ratio",
                 ci_low=low, ci_high=high, test="bootstrap (two-sided)", p_value=p, n=n, paired=paired,
                 n_for_80_power=need, verdict=verdict(low, high, 1.0, -1, p), note="mm²; standing trials only")
 
 
-def forward_lean(healthy: dict, injured: dict) -> dict:
+def forward_lean(healthy: dict, injured: dict, names: tuple[str, str] = ("injured", "healthy")) -> dict:
     """Claim 6: under the injury the CoM leans forward: AP centroid of each standing trial's CoM
     (mm anterior of the initial support centroid), injured − healthy."""
     r, paired = compare(injured, healthy, salt=6)
     return _row(6, "Under injury the CoM leans forward (the low-density region expands)",
-                "AP centroid of the CoM (mm, anterior +)", "injured − healthy",
+                "AP centroid of the CoM (mm, anterior +)", f"{names[0]} − {names[1]}",
                 effect_kind="difference", test="Wilcoxon signed-rank" if paired else "Mann-Whitney U",
                 paired=paired, verdict=verdict(r["ci_low"], r["ci_high"], 0.0, +1, r["p_value"]), **r)
 
 
-def right_rf_force(healthy: dict, injured: dict) -> dict:
+def right_rf_force(healthy: dict, injured: dict, names: tuple[str, str] = ("injured", "healthy")) -> dict:
     """Claim 7: right rectus femoris force rises with left RF injury (mean |force| of standing trials)."""
     r, paired = compare(injured, healthy, salt=7)
     return _row(7, "Right rectus femoris force rises with left RF injury", "mean right RF force (N)",
-                "injured − healthy", effect_kind="difference",
+                f"{names[0]} − {names[1]}", effect_kind="difference",
                 test="Wilcoxon signed-rank" if paired else "Mann-Whitney U", paired=paired,
                 verdict=verdict(r["ci_low"], r["ci_high"], 0.0, +1, r["p_value"]), **r)
 

@@ -62,22 +62,24 @@ ref_com = [c for cond, _, c in trials.values() if cond == p.reference and len(c)
 halves = [claims.sway_halves(c) for c in ref_com]
 rows.append(claims.sway_convergence(np.array([h[0] for h in halves]), np.array([h[1] for h in halves])))
 for injured in p.injured:
+    names = (injured, p.reference)
     healthy_by = {seed: c for cond, seed, c in trials.values() if cond == p.reference}
     injured_by = {seed: c for cond, seed, c in trials.values() if cond == injured}
     common = sorted(set(healthy_by) & set(injured_by))  # pairs: the same seed in both conditions
     if common:
         rows.append(claims.balance_region_ratio([healthy_by[s] for s in common], [injured_by[s] for s in common],
-                                                p.mass, p.bin * 1e3, paired=True))
+                                                p.mass, p.bin * 1e3, paired=True, names=names))
     else:
         rows.append(claims.balance_region_ratio(list(healthy_by.values()), list(injured_by.values()),
-                                                p.mass, p.bin * 1e3, paired=False))
+                                                p.mass, p.bin * 1e3, paired=False, names=names))
     rows.append(claims.forward_lean({s: float(c[:, 0].mean()) for s, c in healthy_by.items()},
-                                    {s: float(c[:, 0].mean()) for s, c in injured_by.items()}))
+                                    {s: float(c[:, 0].mean()) for s, c in injured_by.items()}, names))
     # 7. right RF force, from the rectus femoris figure's per-trial table
     rf = table(i.rectus_femoris, {"trial_id": pl.String, "condition": pl.String, "side": pl.String,
                                   "mean_force": pl.Float64}).filter(pl.col("side") == "right")
     rf = rf.with_columns(seed=pl.col("trial_id").str.split("/").list.last().cast(pl.Int64))
-    rows.append(claims.right_rf_force(by_seed(rf, p.reference, "mean_force"), by_seed(rf, injured, "mean_force")))
+    rows.append(claims.right_rf_force(by_seed(rf, p.reference, "mean_force"), by_seed(rf, injured, "mean_force"),
+                                      names))
 
 # 8. contact sites, unperturbed and pushed falls apart, against the clinical reference
 sites = table(i.contact_sites, {"perturbation": pl.String, "clinical_region": pl.String})
