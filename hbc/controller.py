@@ -33,7 +33,7 @@ class LowLevelController:
                                           length, velocity)
 
     def control_for(self, demanded, act) -> np.ndarray:
-        return muscle.control_for_activation(self.params, np.clip(demanded, 0.0, 1.0), act, self.timestep)
+        return muscle.control_for_activation(self.params, muscle.bounded_activation(demanded), act, self.timestep)
 
     def control(self, target_length, length, velocity, act) -> np.ndarray:
         """Controls in [0, 1] for every muscle; arrays (..., nmuscle)."""

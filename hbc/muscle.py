@@ -167,16 +167,24 @@ def dynamics(params: MuscleParams, ctrl: np.ndarray, act: np.ndarray) -> np.ndar
 
 def demanded_activation(params: MuscleParams, force, length, velocity) -> np.ndarray:
     """The activation whose force at this length and velocity is `force`, unbounded: above 1
-    the muscle cannot deliver the force (it is saturated)."""
+    the muscle cannot deliver the force (it is saturated); inf where it has no active force
+    at all (zero gain: a capacity scaled to 0, or a length outside its force-length curve)
+    and the force asks for more pull than its passive force gives."""
     g = gain(params, length, velocity)
     b = bias(params, length)
     safe = np.where(g < -MINVAL, g, -1.0)
-    return np.where(g < -MINVAL, (force - b) / safe, 0.0)
+    return np.where(g < -MINVAL, (force - b) / safe, np.where(force < b, np.inf, 0.0))
+
+
+def bounded_activation(demanded) -> np.ndarray:
+    """The activation the controller asks for: the demand within [0, 1], and 0 where the muscle
+    can give no active force (activating it would change nothing)."""
+    return np.clip(np.where(np.isinf(demanded), 0.0, demanded), 0.0, 1.0)
 
 
 def activation_for_force(params: MuscleParams, force, length, velocity) -> np.ndarray:
     """The activation in [0, 1] whose force at this length and velocity is `force`."""
-    return np.clip(demanded_activation(params, force, length, velocity), 0.0, 1.0)
+    return bounded_activation(demanded_activation(params, force, length, velocity))
 
 
 def control_for_activation(params: MuscleParams, target, act, dt: float) -> np.ndarray:

@@ -63,14 +63,15 @@ def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
     share = {}
-    for name, factor in (("healthy", None), ("injured", 0.3), ("gone", 0.001)):
-        scale = {"recfem_l": factor} if factor else {}
+    for name, factor in (("healthy", None), ("injured", 0.3), ("gone", 0.001), ("none", 0.0)):
+        scale = {"recfem_l": factor} if factor is not None else {}
         simulate("myofullbody", Condition(name, scale), 4, 0.1, fast, tmp_path / f"{name}.parquet", show_progress=False)
         share[name] = pq.read_table(tmp_path / f"{name}.parquet").to_pylist()[0]["weakened_saturation"]
     assert share["healthy"] is None
     # standing asks tens of newtons of it: 30 % of about 2,200 N delivers that, 0.1 % cannot
     assert share["injured"] == 0.0
     assert share["gone"] > 0.5
+    assert share["none"] > 0.5  # no capacity at all: every pull it is asked for is out of reach
 
 
 def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscle(tmp_path):
