@@ -22,7 +22,9 @@ conditions:
     seed_key: healthy         # the healthy trials' seeds: each injured trial is paired with one
     # left rectus femoris at 30 % of its force capacity: the paper restricts its
     # force-generating capacity (after Unuvar et al. 2023) without giving the factor;
-    # 0.3 is a marked loss of function that still leaves the knee extensors working
+    # 0.3 is a marked loss of function that still leaves the knee extensors working.
+    # Measured: it does not bind while standing (weakened_saturation 0 in every standing
+    # trial); from 0.1 down it does (docs/status.md, config/injury_dose.yaml)
     muscle_force_scale: {rectus_femoris.left: 0.3}
   pushed:
     # healthy, pushed at the pelvis three times in seeded horizontal directions, so that
