@@ -11,7 +11,7 @@ from PIL import Image
 
 from hbc.study import trial_seed
 
-INJURED = f"myofullbody/injured/{trial_seed(1, 'injured', 0)}"  # config/tiny.yaml's base seed 1
+INJURED = f"myofullbody/injured/{trial_seed(1, 'healthy', 0)}"  # config/tiny.yaml: base seed 1, injured has the healthy seeds
 EXO_ON = f"myofullbody/exo_on/{trial_seed(1, 'push_test', 0)}"
 
 

@@ -32,6 +32,7 @@ groups:
   renders: analysis
   standing_duration: analysis
   sac_training: analysis
+  claims: analysis
 group-components:
   analysis: 20                  # all analysis jobs in one SLURM job
 # one analysis slot: the jobs of the group run one after another on one core (a group's
@@ -62,6 +63,8 @@ set-resources:
   standing_duration:
     analysis_slot: 1
   sac_training:
+    analysis_slot: 1
+  claims:
     analysis_slot: 1
 
 # On a cluster whose partitions cap run time below what a job asks for (the paper config's
