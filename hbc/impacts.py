@@ -16,6 +16,32 @@ import numpy as np
 from .profile import Profile
 
 
+def ground_hits(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of the contacts that press a body against the ground (the world body), and
+    that body for each."""
+    if data.ncon == 0:
+        return np.zeros(0, int), np.zeros(0, int)
+    bodies = model.geom_bodyid[data.contact.geom]  # (ncon, 2)
+    ground = bodies == 0
+    other = np.where(ground[:, 0], bodies[:, 1], bodies[:, 0])
+    hit = np.flatnonzero(ground[:, 0] != ground[:, 1])
+    return hit, other[hit]
+
+
+def forces_per_body(model: mujoco.MjModel, data: mujoco.MjData, hit, bodies) -> dict[int, list]:
+    """body -> [summed normal force, summed contact position, contacts] over the given contacts;
+    the forces of the current state only after mj_step2 or mj_forward."""
+    per_body: dict[int, list] = {}
+    f6 = np.zeros(6)
+    for i, b in zip(hit, bodies):
+        mujoco.mj_contactForce(model, data, int(i), f6)
+        entry = per_body.setdefault(int(b), [0.0, np.zeros(3), 0])
+        entry[0] += abs(f6[0])
+        entry[1] += data.contact.pos[i]
+        entry[2] += 1
+    return per_body
+
+
 @dataclass
 class FirstTouch:
     time: float
@@ -38,28 +64,24 @@ class GroundTouches:
         self.force: list[float] = []
         self.pos: list[np.ndarray] = []
         self.com_velocity: list[np.ndarray] = []
-        self._f6 = np.zeros(6)
         self._vel = np.zeros(6)
         self._pending: tuple | None = None
 
     def before_forces(self, data: mujoco.MjData) -> bool:
         """After mj_step1: which contacts press a non-foot body against the ground. True if any."""
         self._pending = None
-        if data.ncon == 0:
-            return False
-        bodies = self.model.geom_bodyid[data.contact.geom]  # (ncon, 2)
-        ground = bodies == 0
-        other = np.where(ground[:, 0], bodies[:, 1], bodies[:, 0])
-        hit = np.flatnonzero((ground[:, 0] != ground[:, 1]) & self.nonfoot[other])
+        hit, bodies = ground_hits(self.model, data)
+        keep = self.nonfoot[bodies]
+        hit, bodies = hit[keep], bodies[keep]
         if len(hit) == 0:
             return False
         t = float(data.time)
-        for b in np.unique(other[hit]):
+        for b in np.unique(bodies):
             if int(b) not in self.first:
                 mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_BODY, int(b), self._vel, 0)
                 self.first[int(b)] = FirstTouch(t, self._vel[3:].copy())
         mujoco.mj_subtreeVel(self.model, data)
-        self._pending = (t, hit, other[hit], data.subtree_linvel[0].copy())
+        self._pending = (t, hit, bodies, data.subtree_linvel[0].copy())
         return True
 
     def after_forces(self, data: mujoco.MjData) -> None:
@@ -68,13 +90,7 @@ class GroundTouches:
             return
         t, hit, bodies, com_velocity = self._pending
         self._pending = None
-        per_body: dict[int, list] = {}
-        for i, b in zip(hit, bodies):
-            mujoco.mj_contactForce(self.model, data, int(i), self._f6)
-            entry = per_body.setdefault(int(b), [0.0, np.zeros(3), 0])
-            entry[0] += abs(self._f6[0])
-            entry[1] += data.contact.pos[i]
-            entry[2] += 1
+        per_body = forces_per_body(self.model, data, hit, bodies)
         body, (force, pos, k) = max(per_body.items(), key=lambda kv: kv[1][0])
         self.time.append(t)
         self.body.append(body)

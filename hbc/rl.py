@@ -20,7 +20,8 @@ import numpy as np
 from .config import HbcConfig
 from .cost import BalanceCost, state_from_arrays, support_point_positions
 from .posture import PostureKinematics
-from .trial import ground_body, seeded_start, standing_height
+from .impacts import ground_hits
+from .trial import seeded_start, standing_height
 
 
 @dataclass(frozen=True)
@@ -63,8 +64,7 @@ def fallen(model, data, profile, start_com_height: float) -> bool:
     """A body other than the feet touches the ground, or the CoM has sunk below half its
     starting height. (The CoM leaving the support polygon is not enough: it often returns,
     and the first steps stand on one foot while the start posture settles.)"""
-    feet = set(profile.feet) | {-1}
-    if any(ground_body(model, data.contact[i]) not in feet for i in range(data.ncon)):
+    if not set(ground_hits(model, data)[1].tolist()) <= set(profile.feet):
         return True
     return data.subtree_com[0, 2] < 0.5 * start_com_height
 

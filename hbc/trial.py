@@ -16,7 +16,7 @@ from .controller import LowLevelController
 from .errors import HbcError
 from .exo import ExoPolicy, Exoskeleton
 from .cost import BalanceCost, state_from_arrays, support_point_positions
-from .impacts import GroundTouches
+from .impacts import GroundTouches, forces_per_body, ground_hits
 from .model import place_on_ground
 from .planner import MPPI
 from .posture import PostureKinematics, pelvis_forward_local
@@ -75,29 +75,10 @@ def seeded_start(model, profile: Profile, rng: np.random.Generator, kin: Posture
     return data
 
 
-def ground_body(model, contact) -> int:
-    """The body a contact presses against the ground (the world body), or -1."""
-    b1, b2 = model.geom_bodyid[contact.geom1], model.geom_bodyid[contact.geom2]
-    if (b1 == 0) == (b2 == 0):
-        return -1
-    return int(b2 if b1 == 0 else b1)
-
-
 def ground_contacts(model, data, profile: Profile) -> list[dict]:
     """Body–ground contacts, summed per body: body id, region, normal force, mean position.
     The forces are those of the current state only after mj_step2 or mj_forward."""
-    per_body: dict[int, list] = {}
-    f6 = np.zeros(6)
-    for i in range(data.ncon):
-        c = data.contact[i]
-        body = ground_body(model, c)
-        if body < 0:
-            continue
-        mujoco.mj_contactForce(model, data, i, f6)
-        entry = per_body.setdefault(body, [0.0, np.zeros(3), 0])
-        entry[0] += abs(f6[0])
-        entry[1] += c.pos
-        entry[2] += 1
+    per_body = forces_per_body(model, data, *ground_hits(model, data))
     return [dict(body=model.body(b).name, part=profile.body_region[b], force=f,
                  pos=(p / k).tolist()) for b, (f, p, k) in sorted(per_body.items())]
 

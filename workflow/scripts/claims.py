@@ -27,6 +27,11 @@ def table(path, columns):
         return pl.DataFrame(schema=columns)
 
 
+def with_seed(df):
+    """The seed a trial id ends with (model/condition/seed), as a column."""
+    return df.with_columns(seed=pl.col("trial_id").str.split("/").list.last().cast(pl.Int64))
+
+
 def by_seed(df, condition, value):
     return {int(r["seed"]): float(r[value]) for r in df.filter(pl.col("condition") == condition).iter_rows(named=True)}
 
@@ -61,23 +66,20 @@ trials = claims.per_trial_com(com_rows, forward, starts) if len(com_rows) else {
 ref_com = [c for cond, _, c in trials.values() if cond == p.reference and len(c) >= 4]
 halves = [claims.sway_halves(c) for c in ref_com]
 rows.append(claims.sway_convergence(np.array([h[0] for h in halves]), np.array([h[1] for h in halves])))
+# 7. right RF force, from the rectus femoris figure's per-trial table
+rf = with_seed(table(i.rectus_femoris, {"trial_id": pl.String, "condition": pl.String, "side": pl.String,
+                                        "mean_force": pl.Float64}).filter(pl.col("side") == "right"))
+healthy_by = {seed: c for cond, seed, c in trials.values() if cond == p.reference}
 for injured in p.injured:
     names = (injured, p.reference)
-    healthy_by = {seed: c for cond, seed, c in trials.values() if cond == p.reference}
     injured_by = {seed: c for cond, seed, c in trials.values() if cond == injured}
-    common = sorted(set(healthy_by) & set(injured_by))  # pairs: the same seed in both conditions
-    if common:
-        rows.append(claims.balance_region_ratio([healthy_by[s] for s in common], [injured_by[s] for s in common],
-                                                p.mass, p.bin * 1e3, paired=True, names=names))
-    else:
-        rows.append(claims.balance_region_ratio(list(healthy_by.values()), list(injured_by.values()),
-                                                p.mass, p.bin * 1e3, paired=False, names=names))
+    # pairs: the same seed in both conditions; two groups when they share none
+    seeds = sorted(set(healthy_by) & set(injured_by))
+    h, j = ([healthy_by[s] for s in seeds], [injured_by[s] for s in seeds]) if seeds else \
+        (list(healthy_by.values()), list(injured_by.values()))
+    rows.append(claims.balance_region_ratio(h, j, p.mass, p.bin * 1e3, paired=bool(seeds), names=names))
     rows.append(claims.forward_lean({s: float(c[:, 0].mean()) for s, c in healthy_by.items()},
                                     {s: float(c[:, 0].mean()) for s, c in injured_by.items()}, names))
-    # 7. right RF force, from the rectus femoris figure's per-trial table
-    rf = table(i.rectus_femoris, {"trial_id": pl.String, "condition": pl.String, "side": pl.String,
-                                  "mean_force": pl.Float64}).filter(pl.col("side") == "right")
-    rf = rf.with_columns(seed=pl.col("trial_id").str.split("/").list.last().cast(pl.Int64))
     rows.append(claims.right_rf_force(by_seed(rf, p.reference, "mean_force"), by_seed(rf, injured, "mean_force"),
                                       names))
 
@@ -94,7 +96,7 @@ for cause in ("quiet", "pushed"):
 if p.exo:
     pairs = database.run_sql_file(con, i.pairs_sql, {"without": p.exo[0], "with_exo": p.exo[1]}).to_dicts()
     rows.append(claims.push_success([(r["outcome_without"] == "stood", r["outcome_with"] == "stood") for r in pairs]))
-    glutei = table(i.glutei, {"trial_id": pl.String, "condition": pl.String, "mean": pl.Float64}).with_columns(seed=pl.col("trial_id").str.split("/").list.last().cast(pl.Int64))
+    glutei = with_seed(table(i.glutei, {"trial_id": pl.String, "condition": pl.String, "mean": pl.Float64}))
     glutei = glutei.group_by("condition", "seed").agg(pl.col("mean").mean())
     rows.append(claims.gluteal_activation(by_seed(glutei, p.exo[0], "mean"), by_seed(glutei, p.exo[1], "mean")))
 
