@@ -16,15 +16,12 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 
 
 def one(model, model_path, seed, duration, overrides):
-    from hbc.config import apply_overrides, effective_config
-    from hbc.model import Condition, build
-    from hbc.simulate import summarise
-    from hbc.trial import run_trial
+    from hbc.config import apply_overrides
+    from hbc.runner import run_seeds
+    from hbc.trial_setup import prepare
 
-    m, profile, _ = build(model, model_path)
-    config = effective_config(profile.raw.get("settings"), apply_overrides({"planner": {"threads": 1}}, overrides))
-    result = run_trial(m, profile, config, seed, duration)
-    row = summarise(result, profile, Condition(), {}, seed, duration, config)
+    setup = prepare(model, values=apply_overrides({"planner": {"threads": 1}}, overrides), model_path=model_path)
+    row = run_seeds(setup, [seed], duration)[0]
     return {k: row[k] for k in ("model", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
                                 "contact_body_part", "wall_time", "config_hash")}
 

@@ -9,12 +9,10 @@ import time
 import mujoco
 import numpy as np
 
-from .config import effective_config
-from .cost import BalanceCost
-from .model import build
-from .posture import PostureKinematics
 from .rollout import Rollouts
-from .trial import run_trial, seeded_start
+from .runner import run_seed
+from .trial import seeded_start
+from .trial_setup import prepare
 
 
 def _cpu() -> float:
@@ -24,19 +22,17 @@ def _cpu() -> float:
 
 def measure(model_name: str, values: dict | None = None, model_path=None, profile_path=None,
             duration: float = 5.0, seed: int = 0, repeats: int = 3) -> dict:
-    model, profile, _ = build(model_name, model_path, None, profile_path)
-    config = effective_config(profile.raw.get("settings"), values)
-    kin = PostureKinematics(model, profile)
+    setup = prepare(model_name, None, values, model_path, profile_path)
+    model, profile, config, kin = setup.model, setup.profile, setup.config, setup.kinematics
     data = seeded_start(model, profile, np.random.default_rng(seed), kin)
-    cost = BalanceCost(profile, config.cost, 1.0)
-    ro = Rollouts(model, profile, config, cost)
+    ro = Rollouts(model, profile, config, setup.cost)
     state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
     mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
     z = np.repeat(profile.q_ref[profile.planned_qpos][None], ro.batch.nsim, axis=0)
     target = kin.actuator_lengths(kin.target_qpos(z))[:, ro.ids]
     n, steps = ro.batch.nsim, ro.steps
     controls: list = []
-    ro.costs(state, target, controls)  # the controls the reference replays: the same physics
+    ro.costs(state, target, applied_controls=controls)  # the controls the reference replays: the same physics
     raw, full = [], []
     for _ in range(repeats):  # interleaved, so drift hits both alike
         t = time.perf_counter(); ro.replay(state, controls); raw.append(time.perf_counter() - t)
@@ -44,7 +40,7 @@ def measure(model_name: str, values: dict | None = None, model_path=None, profil
     raw_rate = n * steps / min(raw)
     full_rate = n * steps / min(full)
     cpu0, wall0 = _cpu(), time.perf_counter()
-    result = run_trial(model, profile, config, seed, duration)
+    result = run_seed(setup, seed, duration)
     cpu, wall = _cpu() - cpu0, time.perf_counter() - wall0
     sim = result.steps * model.opt.timestep
     threads = ro.batch.nthread

@@ -8,6 +8,7 @@ import signal
 import sys
 
 from .config import apply_overrides, config_from_dict, read_yaml
+from .controllers import CONTROLLERS
 from .errors import HbcError
 
 
@@ -33,6 +34,9 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="run one seeded trial and write it as Parquet")
     _common(s)
     s.add_argument("--condition", default="healthy", help="healthy (default) or injured")
+    s.add_argument("--controller", default="hbc", choices=list(CONTROLLERS),
+                   help="hbc (default), or a baseline: posture hold, passive, a trained SAC policy")
+    s.add_argument("--policy", help="the trained policy (.zip) of --controller sac")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--duration", type=float, default=5.0, help="simulated seconds")
     s.add_argument("--out", required=True, help="summary Parquet; frames go to <name>.frames.parquet")
@@ -106,6 +110,34 @@ def _query(args) -> None:
         raise HbcError(f"query failed: {str(e).splitlines()[0]}") from None
 
 
+def _simulate(args, values) -> dict:
+    from . import controllers
+    from .model import condition_by_name
+    from .records import frames_path, writable
+    from .runner import check_duration, check_seed, run_seeds
+    from .trial_setup import prepare
+
+    check_duration(args.duration)
+    check_seed(args.seed)
+    for path in (args.out, frames_path(args.out)):
+        writable(path)
+    condition = condition_by_name(args.condition)
+    if args.controller == "sac" and not args.policy:
+        raise HbcError("--controller sac needs --policy (a policy trained by the workflow's train_sac rule)")
+    setup = prepare(args.model, condition, values, args.model_path, args.profile)
+    options = {"policy": args.policy} if args.controller == "sac" else {}
+    controller = controllers.make(args.controller, setup, **options)
+    interrupt, previous = _DeferredInterrupt(), signal.getsignal(signal.SIGINT)
+    if previous is signal.default_int_handler:
+        signal.signal(signal.SIGINT, interrupt)
+    try:
+        return run_seeds(setup, [args.seed], args.duration, controller=controller, trials_out=args.out,
+                         frames_out=frames_path(args.out), progress=None if args.quiet else sys.stderr,
+                         progress_every=2.0, stop_requested=interrupt.__bool__)[0]
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 class _DeferredInterrupt:
     """Ctrl-C asks the trial to stop at its next step; a second Ctrl-C stops at once."""
 
@@ -132,24 +164,13 @@ def main(argv=None) -> int:
             return 0
         values = _config(args)
         if args.command == "simulate":
-            from .model import condition_by_name
-            from .simulate import simulate
-
-            interrupt, previous = _DeferredInterrupt(), signal.getsignal(signal.SIGINT)
-            if previous is signal.default_int_handler:
-                signal.signal(signal.SIGINT, interrupt)
-            try:
-                row = simulate(args.model, condition_by_name(args.condition), args.seed, args.duration, values,
-                               args.out, args.model_path, args.profile, show_progress=not args.quiet,
-                               stop_requested=interrupt.__bool__)
-            finally:
-                signal.signal(signal.SIGINT, previous)
+            row = _simulate(args, values)
             print(f"{row['trial_id']}: {row['outcome']}"
                   + (f", fall onset {row['fall_onset_time']:.3f} s" if row["fall_onset_time"] is not None else "")
                   + f" ({row['wall_time']:.1f} s wall) -> {args.out}")
         elif args.command == "bench":
             from .bench import run_bench
-            from .simulate import check_duration, check_seed
+            from .runner import check_duration, check_seed
 
             check_duration(args.duration)
             check_seed(args.seed)

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from .errors import ConfigError, HbcError
+from .mj import object_id
 from .posture import pelvis_forward_local
 
 GAINS = ("kp_e", "kd_e", "kp_t", "kd_t", "w")
@@ -69,14 +70,18 @@ def add_actuators(spec: mujoco.MjSpec, hip_joints: dict[str, str], exo: Exoskele
                           forcelimited=True, forcerange=[-exo.torque_limit, exo.torque_limit])
 
 
+def exo_actuators(model: mujoco.MjModel) -> np.ndarray:
+    """The exoskeleton's two actuators (left, right)."""
+    return np.array([object_id(model, "actuator", actuator_name(s), "exoskeleton (built without its actuators?)")
+                     for s in SIDES])
+
+
 class ExoPolicy:
     """The policy, vectorised over simulations (leading axis n)."""
 
     def __init__(self, model: mujoco.MjModel, profile, exo: Exoskeleton):
         self.exo = exo
-        self.ids = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator_name(s)) for s in SIDES])
-        if (self.ids < 0).any():
-            raise HbcError("exoskeleton: the model was built without its actuators")
+        self.ids = exo_actuators(model)
         joints = [model.joint(profile.raw["hip_flexion"][s]) for s in SIDES]
         self.qadr = np.array([int(j.qposadr[0]) for j in joints])
         self.dadr = np.array([int(j.dofadr[0]) for j in joints])

@@ -10,33 +10,37 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import sys
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
 from . import bo
-from .config import effective_config, merged
+from .config import merged
 from .errors import ConfigError
 from .exo import GAINS, Exoskeleton
-from .model import Condition, build
+from .model import Condition
 from .push import Push
-from .trial import run_trial
+from .runner import run_seed
+from .trial_setup import TrialSetup, prepare
 
 
 @functools.lru_cache(maxsize=2)
-def _built(model_name: str, model_path, torque_limit: float):
+def _built(model_name: str, model_path, torque_limit: float, values_json: str) -> TrialSetup:
     """The model with the exoskeleton's actuators: only the torque limit shapes it, so one
     build serves every candidate's gains."""
-    return build(model_name, model_path, Condition("exo_tuning", {}, None, Exoskeleton(torque_limit=torque_limit)))
+    values = merged(json.loads(values_json), {"stop_after_fall": -1.0, "planner": {"threads": 1}})
+    return prepare(model_name, Condition("exo_tuning", {}, None, Exoskeleton(torque_limit=torque_limit)),
+                   values, model_path)
 
 
 def cumulative_cost(model_name: str, model_path, exo: Exoskeleton, push: Push | None, seed: int,
                     duration: float, values: dict | None) -> float:
-    model, profile, _ = _built(model_name, model_path, exo.torque_limit)
-    config = effective_config(profile.raw.get("settings"),
-                              merged(values, {"stop_after_fall": -1.0, "planner": {"threads": 1}}))
-    result = run_trial(model, profile, config, seed, duration, push=push, exo=exo)
+    base = _built(model_name, model_path, exo.torque_limit, json.dumps(values or {}, sort_keys=True))
+    setup = base.with_condition(Condition("exo_tuning", {}, push, exo))
+    result = run_seed(setup, seed, duration)
+    config = setup.config
     cost = np.asarray(result.frames.cost, float)
     if result.diverged or not np.isfinite(cost).all():
         return float("inf")

@@ -9,7 +9,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from .cost import support_point_positions
 from .errors import HbcError
+from .mj import object_id, posed
 from .profile import Profile, load_profile_file, resolve, root_joints
 from .exo import Exoskeleton, add_actuators
 from .push import Push
@@ -26,17 +28,9 @@ class Condition:
     push: Push | None = None
     exo: Exoskeleton | None = None  # hip exoskeleton added to the model
 
-    def to_dict(self):
-        return {"name": self.name, "muscle_force_scale": dict(self.muscle_force_scale),
-                "push": self.push.to_dict() if self.push else None,
-                "exo": self.exo.to_dict() if self.exo else None}
 
-
-BUILTIN_CONDITIONS = {
-    "healthy": Condition("healthy"),
-    # left rectus femoris at 30 % of its force capacity (see docs/data.md)
-    "injured": Condition("injured", {"rectus_femoris.left": 0.3}),
-}
+INJURY = {"rectus_femoris.left": 0.3}  # the left rectus femoris's force capacity scaled (docs/data.md)
+BUILTIN_CONDITIONS = {"healthy": Condition("healthy"), "injured": Condition("injured", INJURY)}
 
 
 def condition_by_name(name: str) -> Condition:
@@ -71,16 +65,8 @@ def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
     return p.resolve()
 
 
-def _weld_root(spec: mujoco.MjSpec, model: mujoco.MjModel) -> None:
-    for j in root_joints(model):
-        spec.delete(spec.joint(model.joint(int(j)).name))
-
-
-def load_model(profile: str = "myofullbody", path=None, *, weld_root: bool = False,
-               exo: Exoskeleton | None = None) -> mujoco.MjModel:
-    """Compile the model a profile names, with the hip exoskeleton's actuators if given.
-    weld_root=True is a test copy with the root joints removed (the pelvis fixed in the
-    world), never used by a trial."""
+def load_model(profile: str = "myofullbody", path=None, *, exo: Exoskeleton | None = None) -> mujoco.MjModel:
+    """Compile the model a profile names, with the hip exoskeleton's actuators if given."""
     raw = load_profile_file(profile)
     xml = model_xml_path(raw, path)
     try:
@@ -88,9 +74,6 @@ def load_model(profile: str = "myofullbody", path=None, *, weld_root: bool = Fal
         if exo is not None:
             add_actuators(spec, raw["hip_flexion"], exo)
         model = spec.compile()
-        if weld_root:
-            _weld_root(spec, model)
-            model = spec.compile()
     except HbcError:
         raise
     except Exception as e:  # mujoco raises ValueError with multi-line messages
@@ -110,10 +93,7 @@ def apply_condition(model: mujoco.MjModel, profile: Profile, condition: Conditio
                 raise HbcError(f"condition {condition.name}: profile {profile.name} has no muscle group {key!r}")
             ids = profile.muscle_groups[group][side]
         else:
-            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, key)
-            if i < 0:
-                raise HbcError(f"condition {condition.name}: the model has no muscle named {key!r}")
-            ids = [i]
+            ids = [object_id(model, "muscle", key, f"condition {condition.name}")]
         for i in ids:
             for prm in (model.actuator_gainprm, model.actuator_biasprm):
                 # force < 0 means "derive from scale / acc0": scale that instead
@@ -128,26 +108,23 @@ def profile_source(profile_name: str | None, profile_path: str | None) -> str:
     return profile_path or profile_name or "myofullbody"
 
 
-def build(profile_name: str = "myofullbody", path=None, condition: Condition | None = None,
-          profile_path: str | None = None, *, weld_root: bool = False):
+def build(profile_name: str | None = None, path=None, condition: Condition | None = None,
+          profile_path: str | None = None):
     """(model, profile, applied changes) for a trial."""
     raw = load_profile_file(profile_source(profile_name, profile_path))
     if profile_path and profile_name and raw["name"] != profile_name:
         raise HbcError(f"--model {profile_name} but the profile {profile_path} is for {raw['name']!r}: "
                        "give one of them, or both for the same model")
     condition = condition or Condition()
-    model = load_model(profile_source(profile_name, profile_path), path, weld_root=weld_root, exo=condition.exo)
-    profile = resolve(raw, model)
-    if not weld_root:  # a welded copy has no root to lean
-        profile = balanced(model, profile)
+    model = load_model(profile_source(profile_name, profile_path), path, exo=condition.exo)
+    profile = balanced(model, resolve(raw, model))
     applied = apply_condition(model, profile, condition)
     return model, profile, applied
 
 
 def vertical_root_dof(model: mujoco.MjModel) -> int:
     """qpos address that moves the whole body up."""
-    d = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, d)
+    d = posed(model, model.qpos0)
     for j in root_joints(model):
         if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE:
             return int(model.jnt_qposadr[j]) + 2
@@ -161,11 +138,19 @@ def place_on_ground(model: mujoco.MjModel, data: mujoco.MjData, profile: Profile
     """Shift the body vertically so its lowest foot geom is `ground_clearance` above the floor."""
     adr = vertical_root_dof(model)
     sign = 1.0
-    d = mujoco.MjData(model)
-    d.qpos[:] = data.qpos
-    mujoco.mj_kinematics(model, d)
+    d = posed(model, data.qpos)
     j = [j for j in root_joints(model) if model.jnt_qposadr[j] == adr or model.jnt_type[j] == 0][0]
     if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE:
         sign = float(np.sign(d.xaxis[j][2]))
     gap = ground_gap(model, d, profile.feet)
     data.qpos[adr] += sign * (profile.ground_clearance - gap)
+
+
+def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
+    """Head height above the feet in the natural standing posture (the cost's C_H target)."""
+    ref = mujoco.MjData(model)
+    ref.qpos[:] = profile.q_ref
+    place_on_ground(model, ref, profile)
+    mujoco.mj_kinematics(model, ref)
+    ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
+    return float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())

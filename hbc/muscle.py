@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from .mj import muscle_actuators
+
 MINVAL = mujoco.mjMINVAL
 
 
@@ -31,10 +33,7 @@ class MuscleParams:
 
     @classmethod
     def from_model(cls, model: mujoco.MjModel) -> "MuscleParams":
-        ids = np.flatnonzero(
-            (model.actuator_gaintype == mujoco.mjtGain.mjGAIN_MUSCLE)
-            & (model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE)
-        )
+        ids = muscle_actuators(model)
         lo = np.where(model.actuator_ctrllimited[ids], model.actuator_ctrlrange[ids, 0], 0.0)
         hi = np.where(model.actuator_ctrllimited[ids], model.actuator_ctrlrange[ids, 1], 1.0)
         return cls(

@@ -15,7 +15,6 @@ class Plan:
     mean: np.ndarray
     sigma: np.ndarray
     best_cost: float
-    best: np.ndarray
 
 
 class MPPI:
@@ -54,7 +53,7 @@ class MPPI:
         mean = np.clip(np.asarray(mean, float), self.lower, self.upper)
         sigma = self.sigma0.copy() if sigma is None else np.asarray(sigma, float)
         floor = self.config.sigma_min * self.sigma0
-        best_cost, best = np.inf, mean.copy()
+        best_cost = np.inf
         for _ in range(self.config.iterations):
             z = self.sample(mean, sigma)
             costs = np.asarray(cost_fn(z), float)
@@ -63,6 +62,5 @@ class MPPI:
                 break
             mean, sigma, i = upd
             sigma = np.maximum(sigma, floor)
-            if costs[i] < best_cost:
-                best_cost, best = float(costs[i]), z[i].copy()
-        return Plan(mean=mean, sigma=sigma, best_cost=best_cost, best=best)
+            best_cost = min(best_cost, float(costs[i]))
+        return Plan(mean=mean, sigma=sigma, best_cost=best_cost)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from .mj import posed
 from .profile import Profile
 
 
@@ -55,8 +56,6 @@ class PostureKinematics:
 
 def pelvis_forward_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
     """The pelvis-fixed direction that points along the profile's `forward` in the natural posture."""
-    ref = mujoco.MjData(model)
-    ref.qpos[:] = profile.q_ref
-    mujoco.mj_kinematics(model, ref)
+    ref = posed(model, profile.q_ref)
     forward = np.asarray(profile.forward, float)
     return ref.xmat[profile.pelvis].reshape(3, 3).T @ (forward / np.linalg.norm(forward))

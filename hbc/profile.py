@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from .errors import ProfileError
+from .mj import object_id
 
 REGIONS = ("head", "trunk", "pelvis", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
 _REQUIRED = ("name", "bodies", "support_points", "planned_joints", "posture", "start",
@@ -57,9 +58,8 @@ def load_profile_file(name_or_path: str | Path) -> dict[str, Any]:
 @dataclass(frozen=True)
 class SupportPoint:
     name: str
-    site: int  # site id, or -1 when given by body + pos
     body: int
-    pos: np.ndarray  # local position in body (used when site == -1)
+    pos: np.ndarray  # position in the body's frame (a site's, or the profile's pos)
     contact_bodies: tuple[int, ...]
 
 
@@ -79,7 +79,6 @@ class Profile:
     planned_range: np.ndarray  # (nz, 2) joint limits
     planned_sigma: np.ndarray
     q_ref: np.ndarray  # natural standing posture, full qpos
-    root_qpos: np.ndarray  # qpos addresses of root (unactuated, world-attached) joints
     imitation_qpos: np.ndarray  # qpos addresses compared with q_ref in C_I
     perturbation_std: float
     ground_clearance: float
@@ -100,12 +99,7 @@ class Profile:
 
 
 def _id(model, kind: str, name: str, where: str) -> int:
-    obj = {"body": mujoco.mjtObj.mjOBJ_BODY, "joint": mujoco.mjtObj.mjOBJ_JOINT,
-           "site": mujoco.mjtObj.mjOBJ_SITE, "actuator": mujoco.mjtObj.mjOBJ_ACTUATOR}[kind]
-    i = mujoco.mj_name2id(model, obj, str(name))
-    if i < 0:
-        raise ProfileError(f"profile {where}: the model has no {kind} named {name!r}")
-    return i
+    return object_id(model, kind, name, f"profile {where}", ProfileError)
 
 
 def root_joints(model: mujoco.MjModel) -> np.ndarray:
@@ -138,13 +132,13 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
             site = _id(model, "site", p["site"], where)
             body, pos = int(model.site_bodyid[site]), model.site_pos[site].copy()
         elif "body" in p and "pos" in p:
-            site, body, pos = -1, _id(model, "body", p["body"], where), np.asarray(p["pos"], float)
+            body, pos = _id(model, "body", p["body"], where), np.asarray(p["pos"], float)
         else:
             raise ProfileError(f"profile {where}: support point {p.get('name')!r} needs a site, or a body and pos")
         contact = tuple(_id(model, "body", n, where) for n in p.get("contact_bodies", []))
         if not contact:
             raise ProfileError(f"profile {where}: support point {p.get('name')!r} needs contact_bodies")
-        points.append(SupportPoint(str(p.get("name", f"point{len(points)}")), site, body, pos, contact))
+        points.append(SupportPoint(str(p.get("name", f"point{len(points)}")), body, pos, contact))
     if len(points) < 3:
         raise ProfileError(f"profile {where}: needs at least 3 support points, got {len(points)}")
 
@@ -169,11 +163,6 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         q_ref[model.jnt_qposadr[_id(model, "joint", n, where)]] = float(v)
 
     roots = root_joints(model)
-    root_adr = []
-    for j in roots:
-        width = {0: 7, 1: 4}.get(int(model.jnt_type[j]), 1)
-        root_adr += list(range(model.jnt_qposadr[j], model.jnt_qposadr[j] + width))
-    root_adr = np.array(root_adr, dtype=int)
     scalar = [j for j in range(model.njnt) if model.jnt_type[j] in (2, 3) and j not in set(roots.tolist())]
     imitation = np.array([model.jnt_qposadr[j] for j in scalar], dtype=int)
 
@@ -218,7 +207,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         head=head, pelvis=pelvis, feet=feet, support_points=tuple(points),
         planned_joints=tuple(planned), planned_qpos=qadr, planned_range=rng,
         planned_sigma=np.array([float(s) for s in planned.values()]), q_ref=q_ref,
-        root_qpos=root_adr, imitation_qpos=imitation,
+        imitation_qpos=imitation,
         perturbation_std=float(start.get("perturbation_std", 0.0)),
         ground_clearance=float(start.get("ground_clearance", 0.0)),
         muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=tuple(body_region),

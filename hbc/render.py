@@ -24,6 +24,7 @@ from PIL import Image, ImageDraw, ImageFont  # noqa: E402
 
 from . import support  # noqa: E402
 from .errors import HbcError, no_gl_backend  # noqa: E402
+from .mj import object_id  # noqa: E402
 from .records import atomic_write, frames_path, metadata, read_table  # noqa: E402
 
 TRAIL_RGBA = (1.0, 0.45, 0.0, 1.0)
@@ -142,9 +143,7 @@ class TrialRenderer:
         m = self.model
         highlighted = set()
         for name in view.highlight:
-            a = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-            if a < 0:
-                raise HbcError(f"render: the model has no muscle {name!r} to highlight")
+            a = object_id(m, "muscle", name, "render: a muscle to highlight")
             if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_TENDON:
                 highlighted.add(int(m.actuator_trnid[a, 0]))
         for t in range(m.ntendon):

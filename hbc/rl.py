@@ -17,11 +17,12 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 
-from .config import HbcConfig
-from .cost import BalanceCost, state_from_arrays, support_point_positions
-from .posture import PostureKinematics
+from .controllers import Controller
+from .cost import state_from_arrays, support_point_positions
 from .impacts import ground_hits
-from .trial import seeded_start, standing_height
+from .mj import muscle_actuators
+from .trial import seeded_start
+from .trial_setup import TrialSetup
 
 
 @dataclass(frozen=True)
@@ -70,11 +71,12 @@ def fallen(model, data, profile, start_com_height: float) -> bool:
 
 
 class BalanceEnv(gym.Env):
-    def __init__(self, model, profile, config: HbcConfig, settings: SacSettings):
+    def __init__(self, setup: TrialSetup, settings: SacSettings):
+        model, profile = setup.model, setup.profile
         self.model, self.profile, self.settings = model, profile, settings
-        self.kin = PostureKinematics(model, profile)
-        self.cost = BalanceCost(profile, config.cost, standing_height(model, profile))
-        self.muscles = np.flatnonzero(model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE)
+        self.kin = setup.kinematics
+        self.cost = setup.cost
+        self.muscles = muscle_actuators(model)
         self.substeps = max(1, int(round(settings.action_period / model.opt.timestep)))
         self.rng = np.random.default_rng(settings.seed)
         self.data = seeded_start(model, profile, self.rng, self.kin)
@@ -112,7 +114,7 @@ def controls_of(action) -> np.ndarray:
     return np.clip(0.5 * (np.asarray(action, float) + 1.0), 0.0, 1.0)
 
 
-def train_sac(model, profile, config: HbcConfig, settings: SacSettings, policy_out, curve_out, log=sys.stderr) -> dict:
+def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, log=sys.stderr) -> dict:
     """Train within the budget; write the policy (.zip) and the training curve (one row per episode)."""
     import polars as pl
     import torch
@@ -122,7 +124,7 @@ def train_sac(model, profile, config: HbcConfig, settings: SacSettings, policy_o
     from .records import atomic_write, write_frame_atomic
 
     torch.set_num_threads(1)
-    env = BalanceEnv(model, profile, config, settings)
+    env = BalanceEnv(setup, settings)
     episodes, start = [], time.perf_counter()
 
     class Curve(BaseCallback):
@@ -158,21 +160,25 @@ def train_sac(model, profile, config: HbcConfig, settings: SacSettings, policy_o
     return {"episodes": len(episodes), "wall_s": time.perf_counter() - start}
 
 
-class SacPolicy:
-    """A trained policy as `controls` for run_trial: it decides every action_period seconds."""
+class SacController(Controller):
+    """A trained policy as a trial's controller: it decides every action_period seconds and
+    holds its muscle controls in between."""
 
-    def __init__(self, path, model, profile, settings: SacSettings):
+    def __init__(self, setup: TrialSetup, path, settings: SacSettings | None = None):
         from stable_baselines3 import SAC
 
         self.agent = SAC.load(path, device="cpu")
-        self.model, self.profile = model, profile
-        self.period = settings.action_period
+        self.model, self.profile = setup.model, setup.profile
+        self.muscles = muscle_actuators(setup.model)
+        self.period = (settings or SacSettings()).action_period
+
+    def reset(self, data, rng):
         self.next_time = -np.inf
         self.u = None
 
-    def __call__(self, data) -> np.ndarray:
+    def step(self, data):
         if data.time >= self.next_time - 1e-9:
             action, _ = self.agent.predict(observation(self.model, data, self.profile), deterministic=True)
             self.u = controls_of(action)
             self.next_time = data.time + self.period
-        return self.u
+        data.ctrl[self.muscles] = self.u

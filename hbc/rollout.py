@@ -56,10 +56,10 @@ class Rollouts:
             self.ctrl[:, self.ids] = u
             self.batch.step(stage=VEL)
 
-    def costs(self, state: np.ndarray, target_length: np.ndarray, controls: list | None = None,
+    def costs(self, state: np.ndarray, target_length: np.ndarray, applied_controls: list | None = None,
               exo_targets: tuple | None = None) -> np.ndarray:
         """Mean cost per step over the horizon for each particle's muscle-length target
-        (`controls`, if given, receives the controls of every step). exo_targets: per
+        (`applied_controls`, if given, receives the controls of every step). exo_targets: per
         particle (hip-flexion targets (n, 2), pelvis-tilt target (n,)) of the exoskeleton."""
         b = self.batch
         b.state[:] = state
@@ -77,8 +77,8 @@ class Rollouts:
                 p = self.profile.pelvis
                 self.ctrl[:, self.exo.ids] = self.exo.torque(self.qpos, self.qvel, self.xmat[:, p],
                                                              self.cvel[:, p, :3], *exo_targets)
-            if controls is not None:
-                controls.append(u)
+            if applied_controls is not None:
+                applied_controls.append(u)
             try:
                 b.step(stage=VEL)
             except mujoco.batch.SimulationError as e:

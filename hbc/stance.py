@@ -16,6 +16,7 @@ import numpy as np
 
 from .cost import support_point_positions
 from .errors import ProfileError
+from .mj import object_id, posed
 from .profile import Profile, root_joints
 
 
@@ -29,9 +30,7 @@ def _rotate_root(model, q: np.ndarray, axis: np.ndarray, angle: float) -> None:
             mujoco.mju_mulQuat(out, rot, q[adr + 3: adr + 7])
             q[adr + 3: adr + 7] = out
             return
-    d = mujoco.MjData(model)
-    d.qpos[:] = q
-    mujoco.mj_kinematics(model, d)
+    d = posed(model, q)
     hinges = [j for j in root_joints(model) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE]
     if not hinges:
         raise ProfileError("posture.lean needs a free root joint or a root hinge about the lateral axis")
@@ -41,9 +40,7 @@ def _rotate_root(model, q: np.ndarray, axis: np.ndarray, angle: float) -> None:
 
 def leaned(model, profile: Profile, ankles: list[int], delta: float) -> np.ndarray:
     q = profile.q_ref.copy()
-    d = mujoco.MjData(model)
-    d.qpos[:] = q
-    mujoco.mj_kinematics(model, d)
+    d = posed(model, q)
     lateral = np.cross([0.0, 0.0, 1.0], profile.forward)
     lateral /= np.linalg.norm(lateral)
     for j in ankles:
@@ -55,10 +52,7 @@ def leaned(model, profile: Profile, ankles: list[int], delta: float) -> np.ndarr
 
 def com_offset(model, profile: Profile, q: np.ndarray) -> float:
     """(CoM − support centroid) along the facing direction, at posture q."""
-    d = mujoco.MjData(model)
-    d.qpos[:] = q
-    mujoco.mj_kinematics(model, d)
-    mujoco.mj_comPos(model, d)
+    d = posed(model, q, com=True)
     points = support_point_positions(profile, d.xpos[None], d.xmat[None])[0]
     return float((d.subtree_com[0, :2] - points[:, :2].mean(axis=0)) @ profile.forward[:2])
 
@@ -88,11 +82,12 @@ def ground_gap(model, data, bodies) -> float:
 FLOOR_REACH = 10.0  # m: a model placed farther from its floor than this is an error
 
 
-def _bisect(f, lo: float, hi: float, what: str) -> float:
+def _bisect(f, lo: float, hi: float, iterations: int, no_root: str) -> float:
+    """A root of f in [lo, hi] (f changes sign there), else ProfileError(no_root)."""
     f_lo, f_hi = f(lo), f(hi)
     if f_lo * f_hi > 0:
-        raise ProfileError(f"{what}: no solution within [{lo}, {hi}] rad")
-    for _ in range(40):
+        raise ProfileError(no_root)
+    for _ in range(iterations):
         mid = 0.5 * (lo + hi)
         f_mid = f(mid)
         if f_mid * f_lo > 0:
@@ -102,18 +97,8 @@ def _bisect(f, lo: float, hi: float, what: str) -> float:
     return 0.5 * (lo + hi)
 
 
-def _joint(model, profile: Profile, name: str) -> int:
-    j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, str(name))
-    if j < 0:
-        raise ProfileError(f"profile {profile.name}: the model has no joint named {name!r}")
-    return j
-
-
-def _body(model, profile: Profile, name: str) -> int:
-    b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, str(name))
-    if b < 0:
-        raise ProfileError(f"profile {profile.name}: the model has no body named {name!r}")
-    return b
+def _id(model, profile: Profile, kind: str, name: str) -> int:
+    return object_id(model, kind, name, f"profile {profile.name}", ProfileError)
 
 
 def flatten_feet(model, profile: Profile, feet: list[dict]) -> Profile:
@@ -122,8 +107,8 @@ def flatten_feet(model, profile: Profile, feet: list[dict]) -> Profile:
     q = profile.q_ref.copy()
     d = mujoco.MjData(model)
     for foot in feet:
-        adr = model.jnt_qposadr[_joint(model, profile, foot["ankle"])]
-        heel, toe = _body(model, profile, foot["heel_body"]), _body(model, profile, foot["toe_body"])
+        adr = model.jnt_qposadr[_id(model, profile, "joint", foot["ankle"])]
+        heel, toe = _id(model, profile, "body", foot["heel_body"]), _id(model, profile, "body", foot["toe_body"])
 
         def tilt(delta):
             d.qpos[:] = q
@@ -132,7 +117,8 @@ def flatten_feet(model, profile: Profile, feet: list[dict]) -> Profile:
             return ground_gap(model, d, heel) - ground_gap(model, d, toe)
 
         if abs(tilt(0.0)) > 1e-4:
-            q[adr] += _bisect(tilt, -0.4, 0.4, f"profile {profile.name}: flattening {foot['ankle']}")
+            q[adr] += _bisect(tilt, -0.4, 0.4, 40,
+                              f"profile {profile.name}: flattening {foot['ankle']}: no solution within [-0.4, 0.4] rad")
     return dataclasses.replace(profile, q_ref=q)
 
 
@@ -145,23 +131,12 @@ def balanced(model, profile: Profile) -> Profile:
     names = posture.get("lean_joints")
     if not names:
         raise ProfileError(f"profile {profile.name}: posture.lean auto needs posture.lean_joints (the ankles)")
-    ankles = []
-    for n in names:
-        j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)
-        if j < 0:
-            raise ProfileError(f"profile {profile.name}: the model has no joint named {n!r}")
-        ankles.append(j)
+    ankles = [_id(model, profile, "joint", n) for n in names]
     want = float(posture.get("com_offset", 0.0))
-    lo, hi = -0.3, 0.3
-    f_lo = com_offset(model, profile, leaned(model, profile, ankles, lo)) - want
-    f_hi = com_offset(model, profile, leaned(model, profile, ankles, hi)) - want
-    if f_lo * f_hi > 0:
-        raise ProfileError(f"profile {profile.name}: no lean within ±0.3 rad puts the CoM over the feet")
-    for _ in range(50):
-        mid = 0.5 * (lo + hi)
-        f_mid = com_offset(model, profile, leaned(model, profile, ankles, mid)) - want
-        if f_mid * f_lo > 0:
-            lo, f_lo = mid, f_mid
-        else:
-            hi = mid
-    return dataclasses.replace(profile, q_ref=leaned(model, profile, ankles, 0.5 * (lo + hi)))
+
+    def off_target(delta):
+        return com_offset(model, profile, leaned(model, profile, ankles, delta)) - want
+
+    delta = _bisect(off_target, -0.3, 0.3, 50,
+                    f"profile {profile.name}: no lean within ±0.3 rad puts the CoM over the feet")
+    return dataclasses.replace(profile, q_ref=leaned(model, profile, ankles, delta))

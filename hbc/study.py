@@ -10,19 +10,14 @@ from __future__ import annotations
 import hashlib
 import math
 import sys
-import time
-from pathlib import Path
 
-import pyarrow as pa
-
-from . import records
 from .config import effective_config
 from .errors import ConfigError
 from .exo import Exoskeleton
-from .model import Condition, build
+from .model import Condition
 from .push import Push
-from .simulate import believed_muscles, frame_metadata, summarise, weakened
-from .trial import Progress, run_trial
+from .runner import run_seeds
+from .trial_setup import prepare
 
 
 def trial_seed(base_seed: int, seed_key: str, index: int) -> int:
@@ -54,30 +49,15 @@ def condition_from_spec(name: str, spec: dict | None) -> Condition:
     return Condition(name, {str(k): v for k, v in scale.items()}, push, exo)
 
 
-def run_shard(model_name: str, condition: Condition, seeds: list[int], duration: float,
-              values: dict | None, trials_out: str | Path, frames_out: str | Path,
-              model_path=None, profile_path=None, log=sys.stderr) -> list[dict]:
-    """Run the shard's trials one after another and write its two files (frames first)."""
-    model, profile, applied = build(model_name, model_path, condition, profile_path)
-    config = effective_config(profile.raw.get("settings"), values)
-    believed = believed_muscles(config, applied, condition, model_name, model_path, profile_path)
-    rows, frame_tables, start = [], [], time.perf_counter()
-    for n, seed in enumerate(seeds, 1):
-        log.write(f"trial {n}/{len(seeds)}: {profile.name}/{condition.name} seed {seed}\n")
-        result = run_trial(model, profile, config, seed, duration, Progress(duration, stream=log, every=10.0),
-                           push=condition.push, exo=condition.exo, weakened=weakened(applied), believed=believed)
-        row = summarise(result, profile, condition, applied, seed, duration, config)
-        rows.append(row)
-        frame_tables.append(records.frames_table(row["trial_id"], result.frames))
-        wall = time.perf_counter() - start
-        log.write(f"trial {n}/{len(seeds)} done: {row['outcome']}, standing {row['standing_time']:.2f} s; "
-                  f"shard {wall:.0f} s wall, ETA {wall / n * (len(seeds) - n):.0f} s\n")
-        log.flush()
-    meta = frame_metadata(model, profile)
-    frames = pa.concat_tables(frame_tables) if frame_tables else records.FRAME_SCHEMA.empty_table()
-    records.write_atomic(records.with_metadata(frames, meta), frames_out)
-    records.write_atomic(records.with_metadata(records.trial_table(rows), meta), trials_out)
-    return rows
+def run_shard(model_name: str, condition_name: str, changes: dict, seeds: list[int], duration: float,
+              values: dict | None, trials_out, frames_out, model_path=None, profile_path=None,
+              tuned_gains: dict | None = None, log=sys.stderr) -> list[dict]:
+    """A shard's trials of one condition, written as its trials and frames files. changes: the
+    condition's spec in the study config; an `optimised` exoskeleton takes tuned_gains."""
+    if changes.get("exo") == "optimised":
+        changes = {**changes, "exo": tuned_gains}
+    setup = prepare(model_name, condition_from_spec(condition_name, changes), values, model_path, profile_path)
+    return run_seeds(setup, seeds, duration, trials_out=trials_out, frames_out=frames_out, log=log, progress=log)
 
 
 def seeds_for(base_seed: int, seed_key: str, indices: list[int]) -> list[int]:

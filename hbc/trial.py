@@ -1,4 +1,4 @@
-"""One seeded trial: place the body, plan and control it, record frames."""
+"""One seeded trial: place the body, control it, record its frames."""
 
 from __future__ import annotations
 
@@ -11,18 +11,15 @@ import mujoco
 import numpy as np
 
 from . import support
-from .config import HbcConfig
-from .controller import LowLevelController
-from .errors import HbcError
-from .exo import ExoPolicy, Exoskeleton
-from .cost import BalanceCost, state_from_arrays, support_point_positions
+from .controllers import Controller
+from .cost import state_from_arrays, support_point_positions
+from .exo import exo_actuators
 from .impacts import GroundTouches, forces_per_body, ground_hits
+from .mj import muscle_actuators, object_id
 from .model import place_on_ground
-from .planner import MPPI
 from .posture import PostureKinematics, pelvis_forward_local
 from .profile import Profile
-from .push import Push
-from .rollout import Rollouts
+from .trial_setup import TrialSetup
 
 _BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
 
@@ -55,7 +52,6 @@ class TrialResult:
     frames: Frames
     diverged: bool
     wall_time: float
-    start_support_points: np.ndarray
     steps: int
     touches: GroundTouches  # non-foot body–ground touches of every physics step
     body_weight: float  # N
@@ -84,7 +80,7 @@ def ground_contacts(model, data, profile: Profile) -> list[dict]:
 
 
 def support_polygon(profile: Profile, points: np.ndarray, contacts: list[dict], model) -> tuple:
-    touching = {mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, c["body"]) for c in contacts}
+    touching = {model.body(c["body"]).id for c in contacts}
     in_contact = np.array([any(b in touching for b in p.contact_bodies) for p in profile.support_points])
     hull = support.convex_hull(points[in_contact, :2]) if in_contact.any() else np.zeros((0, 2))
     return hull, in_contact
@@ -110,100 +106,33 @@ class Progress:
 def push_body(model: mujoco.MjModel, profile: Profile, name: str) -> int:
     if name in ("pelvis", "head"):
         return getattr(profile, name)
-    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
-    if body < 0:
-        raise HbcError(f"push body {name!r}: the model has no such body")
-    return body
+    return object_id(model, "body", name, f"push body {name!r}")
 
 
-def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
-    """Head height above the feet in the natural standing posture (the cost's C_H target)."""
-    ref = mujoco.MjData(model)
-    ref.qpos[:] = profile.q_ref
-    place_on_ground(model, ref, profile)
-    mujoco.mj_kinematics(model, ref)
-    ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
-    return float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())
-
-
-CONTROLS = ("hbc", "passive", "posture")
-
-
-def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: int, duration: float,
-              progress: Callable | None = None, push: Push | None = None,
-              exo: Exoskeleton | None = None, stop_requested: Callable[[], bool] | None = None,
-              controls: str | Callable[[mujoco.MjData], np.ndarray] = "hbc",
-              weakened: tuple[str, ...] = (), believed=None) -> TrialResult:
-    """stop_requested: polled every step; when it says so the trial raises KeyboardInterrupt
-    there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo).
-    controls: "hbc" (the planner over the low-level controller), the baselines "passive" (no
-    muscle control) and "posture" (the low-level controller holding the natural posture,
-    no planner), or a policy of one's own: data -> muscle controls, called every step.
-    weakened: muscle actuators the condition weakened, whose saturation is counted.
-    believed: the muscle parameters the low-level controllers invert, if not the model's own."""
-    if isinstance(controls, str) and controls not in CONTROLS:
-        raise HbcError(f"unknown controls {controls!r} (known: {', '.join(CONTROLS)}, or a policy)")
-    planning = controls == "hbc"
+def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: float,
+              progress: Callable | None = None, stop_requested: Callable[[], bool] | None = None) -> TrialResult:
+    """The trial's loop: seeded start, then per physics step the condition's pushes, the
+    controller's step, the frame's record and the stop (a diverged state, or
+    `stop_after_fall` seconds after the first non-foot touch).
+    stop_requested: polled every step; when it says so the trial raises KeyboardInterrupt
+    there (a Ctrl-C handler sets it, so the interrupt never lands inside numpy or MuJoCo)."""
+    model, profile, config, push = setup.model, setup.profile, setup.config, setup.condition.push
     start_wall = time.perf_counter()
     rng = np.random.default_rng(seed)
     pushes = push.schedule(seed) if push else []
     pushed = push_body(model, profile, push.body) if push else -1
-    kin = PostureKinematics(model, profile)
-    data = seeded_start(model, profile, rng, kin)
-
-    cost = BalanceCost(profile, config.cost, standing_height(model, profile))
-    controller = LowLevelController(model, config.controller, model.opt.timestep, believed)
-    policy = ExoPolicy(model, profile, exo) if exo else None
-    rollouts = Rollouts(model, profile, config, cost, policy, believed)
-    lo, hi = profile.planned_range.T
-    sigma0 = profile.planned_sigma
-    nzp = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton
-    if exo:
-        lo, hi = np.append(lo, -exo.tilt_range), np.append(hi, exo.tilt_range)
-        sigma0 = np.append(sigma0, exo.tilt_sigma)
-    planner = MPPI(config.planner, sigma0, lo, hi, rng)
+    data = seeded_start(model, profile, rng, setup.kinematics)  # drawn before the planner samples
+    controller.reset(data, rng)
 
     dt = model.opt.timestep
     nsteps = int(round(duration / dt))
-    exec_steps = max(1, int(round(config.planner.execution / dt)))
     frame_stride = max(1, int(round(1.0 / (config.frame_rate * dt))))
-    nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION)
-    state = np.empty(nstate)
-    mean = profile.q_ref[profile.planned_qpos].copy()
-    if exo:
-        mean = np.append(mean, 0.0)
-    sigma = None
-    target_length = None
-    exo_target = None
-    best_cost = float("nan")
     frames = Frames()
-    start_points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
+    muscles = muscle_actuators(model)
+    act_adr = model.actuator_actadr[muscles]
+    exo_ids = exo_actuators(model) if setup.condition.exo else None
+    exo_dofs = model.jnt_dofadr[model.actuator_trnid[exo_ids, 0]] if exo_ids is not None else None
     diverged = False
-    ids = controller.ids
-    if controls == "posture":
-        target_length = kin.actuator_lengths(kin.target_qpos(profile.q_ref[profile.planned_qpos][None]))[0, ids]
-
-    def exo_targets(z):
-        return (policy.hip_targets(z[:, :nzp]), z[:, nzp]) if policy else None
-
-    def plan():
-        nonlocal mean, sigma, target_length, best_cost, exo_target
-        applied = data.xfrc_applied.copy()
-        data.xfrc_applied[:] = 0  # a push is a disturbance the planner does not know of
-        mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
-        data.xfrc_applied[:] = applied
-
-        def score(z):
-            return rollouts.costs(state, kin.actuator_lengths(kin.target_qpos(z[:, :nzp]))[:, ids],
-                                  exo_targets=exo_targets(z))
-
-        result = planner.optimise(score, mean, sigma if config.planner.warm_start else None)
-        if config.planner.warm_start:
-            mean, sigma = result.mean, None
-        best_cost = result.best_cost
-        target_length = kin.actuator_lengths(kin.target_qpos(result.mean[None, :nzp]))[0, ids]
-        exo_target = exo_targets(result.mean[None])
-
     touches = GroundTouches(model, profile)
     forward_local = pelvis_forward_local(model, profile)
 
@@ -222,11 +151,11 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         frames.support_points.append(support_point_positions(profile, data.xpos[None], data.xmat[None])[0])
         frames.qpos.append(data.qpos.copy())
         frames.qvel.append(data.qvel.copy())
-        frames.activation.append(data.act[controller.act_adr].astype(np.float32))
-        frames.plan_cost.append(best_cost)
-        frames.cost.append(float(cost(state_from_arrays(profile, data.xpos[None], data.xmat[None],
-                                                        data.subtree_com[None], data.qpos[None],
-                                                        data.subtree_linvel[None, 0, :2]))[0]))
+        frames.activation.append(data.act[act_adr].astype(np.float32))
+        frames.plan_cost.append(controller.plan_cost)
+        frames.cost.append(float(setup.cost(state_from_arrays(profile, data.xpos[None], data.xmat[None],
+                                                              data.subtree_com[None], data.qpos[None],
+                                                              data.subtree_linvel[None, 0, :2]))[0]))
         frames.heading.append(heading(data))
 
     def record_forces():
@@ -238,16 +167,12 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         frames.points_in_contact.append(in_contact)
         frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
         frames.com_inside.append(support.contains(hull, frames.com[-1][:2]))
-        frames.muscle_force.append(data.actuator_force[ids].astype(np.float32))
-        if policy:
-            torque = data.actuator_force[policy.ids].copy()
+        frames.muscle_force.append(data.actuator_force[muscles].astype(np.float32))
+        if exo_ids is not None:
+            torque = data.actuator_force[exo_ids].copy()
             frames.exo_torque.append(torque.astype(np.float32))
-            frames.exo_power.append((torque * frames.qvel[-1][policy.dadr]).astype(np.float32))
+            frames.exo_power.append((torque * frames.qvel[-1][exo_dofs]).astype(np.float32))
 
-    # positions in the controlled muscles of those the condition weakened
-    watched = np.flatnonzero(np.isin(ids, [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, m)
-                                           for m in weakened]))
-    saturated_steps = controlled_steps = 0
     stop_at = np.inf
     step = 0
     for step in range(nsteps):
@@ -256,25 +181,12 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         if pushes:
             force = sum((f for t0, t1, f in pushes if t0 <= data.time < t1), np.zeros(3))
             data.xfrc_applied[pushed, :3] = force
-        if planning and step % exec_steps == 0:
-            plan()
         mujoco.mj_step1(model, data)
+        controller.step(data)  # the state it plans from is the one mj_step1 left unchanged
         recording = step % frame_stride == 0
         if recording:
             record_state()
         touching = touches.before_forces(data)
-        if target_length is not None:
-            data.ctrl[ids], demanded = controller.control_data(target_length, data)
-            if len(watched):
-                saturated_steps += bool((demanded[watched] >= 1.0).any())
-                controlled_steps += 1
-        elif controls == "passive":
-            data.ctrl[ids] = 0.0
-        else:
-            data.ctrl[ids] = controls(data)
-        if policy:
-            data.ctrl[policy.ids] = policy.torque(data.qpos, data.qvel, data.xmat[profile.pelvis],
-                                                  data.cvel[profile.pelvis, :3], *exo_target)[0]
         mujoco.mj_step2(model, data)
         touches.after_forces(data)
         if recording:
@@ -283,7 +195,7 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
             diverged = True
             break
         if progress is not None:
-            progress(data.time, best_cost)
+            progress(data.time, controller.plan_cost)
         if touching and config.stop_after_fall >= 0 and stop_at == np.inf:
             stop_at = touches.time[0] + config.stop_after_fall
         if data.time >= stop_at:
@@ -295,8 +207,7 @@ def run_trial(model: mujoco.MjModel, profile: Profile, config: HbcConfig, seed: 
         touches.after_forces(data)
         record_forces()
     if progress is not None:
-        progress(data.time, best_cost, final=True)
+        progress(data.time, controller.plan_cost, final=True)
     return TrialResult(frames=frames, diverged=diverged, wall_time=time.perf_counter() - start_wall,
-                       start_support_points=start_points, steps=step + 1, touches=touches,
-                       weakened_saturation=saturated_steps / controlled_steps if controlled_steps else None,
+                       steps=step + 1, touches=touches, weakened_saturation=controller.weakened_saturation(),
                        body_weight=mujoco.mj_getTotalmass(model) * float(np.linalg.norm(model.opt.gravity)))

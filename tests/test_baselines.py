@@ -2,10 +2,9 @@ import pyarrow.parquet as pq
 import pytest
 
 from hbc.baselines import evaluate
-from hbc.config import effective_config
 from hbc.errors import ConfigError
-from hbc.model import build
 from hbc.rl import BalanceEnv, SacSettings, train_sac
+from hbc.trial_setup import prepare
 
 
 def test_passive_falls_within_a_second_and_posture_hold_stands_longer(tmp_path):
@@ -18,10 +17,8 @@ def test_passive_falls_within_a_second_and_posture_hold_stands_longer(tmp_path):
 
 
 def test_a_tiny_sac_run_trains_and_evaluates(tmp_path):
-    model, profile, _ = build("myofullbody")
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
-    done = train_sac(model, profile, effective_config(None, None), settings, tmp_path / "sac.zip",
-                     tmp_path / "curve.csv")
+    done = train_sac(prepare("myofullbody"), settings, tmp_path / "sac.zip", tmp_path / "curve.csv")
     assert done["episodes"] >= 10  # 0.05 s episodes of 5 decisions
     assert (tmp_path / "sac.zip").stat().st_size > 10_000
     lines = (tmp_path / "curve.csv").read_text().splitlines()
@@ -32,8 +29,7 @@ def test_a_tiny_sac_run_trains_and_evaluates(tmp_path):
 
 
 def test_env_rewards_minus_the_cost_and_ends_at_a_fall():
-    model, profile, _ = build("myofullbody")
-    env = BalanceEnv(model, profile, effective_config(None, None), SacSettings(episode_seconds=3.0))
+    env = BalanceEnv(prepare("myofullbody"), SacSettings(episode_seconds=3.0))
     obs, _ = env.reset(seed=1)
     assert obs.shape == env.observation_space.shape and env.action_space.shape == (416,)
     total, steps, terminated = 0.0, 0, False

@@ -4,13 +4,22 @@ import pytest
 
 from hbc.config import ControllerConfig
 from hbc.controller import LowLevelController
-from hbc.model import build
+from hbc.model import build, load_model, model_xml_path
 from hbc.posture import PostureKinematics
+from hbc.profile import load_profile_file, resolve, root_joints
+from hbc.runner import run_seeds
+from hbc.trial_setup import prepare
 
 
 @pytest.fixture(scope="module")
 def welded():
-    return build("myofullbody", weld_root=True)
+    """A test copy of the model with its root joints removed: the pelvis fixed in the world."""
+    raw = load_profile_file("myofullbody")
+    spec = mujoco.MjSpec.from_file(str(model_xml_path(raw, None)))
+    for j in root_joints(load_model("myofullbody")):
+        spec.delete(spec.joint(load_model("myofullbody").joint(int(j)).name))
+    model = spec.compile()
+    return model, resolve(raw, model), {}
 
 
 def test_welded_copy_has_no_root_joint(welded):
@@ -59,13 +68,12 @@ def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
     import pyarrow.parquet as pq
 
     from hbc.model import Condition
-    from hbc.simulate import simulate
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
     share = {}
     for name, factor in (("healthy", None), ("injured", 0.3), ("gone", 0.001), ("none", 0.0)):
         scale = {"recfem_l": factor} if factor is not None else {}
-        simulate("myofullbody", Condition(name, scale), 4, 0.1, fast, tmp_path / f"{name}.parquet", show_progress=False)
+        run_seeds(prepare("myofullbody", Condition(name, scale), fast), [4], 0.1, trials_out=tmp_path / f"{name}.parquet")
         share[name] = pq.read_table(tmp_path / f"{name}.parquet").to_pylist()[0]["weakened_saturation"]
     assert share["healthy"] is None
     # standing asks tens of newtons of it: 30 % of about 2,200 N delivers that, 0.1 % cannot
@@ -78,14 +86,13 @@ def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscl
     import pyarrow.parquet as pq
 
     from hbc.model import Condition
-    from hbc.simulate import simulate
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
     rows = {}
     for knows in (True, False):
         values = {**fast, "controller": {"knows_injury": knows}}
         out = tmp_path / f"{knows}.parquet"
-        simulate("myofullbody", Condition("gone", {"recfem_l": 0.001}), 4, 0.1, values, out, show_progress=False)
+        run_seeds(prepare("myofullbody", Condition("gone", {"recfem_l": 0.001}), values), [4], 0.1, trials_out=out)
         rows[knows] = pq.read_table(out).to_pylist()[0]
     # knowing, it asks the weakened muscle for more than it can give; not knowing, it asks
     # what the healthy muscle would need, and the body gets less

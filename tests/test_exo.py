@@ -86,13 +86,13 @@ def test_spec_errors():
 def test_ms_human_700_with_the_exoskeleton(ms_human_path):
     if ms_human_path is None:
         pytest.skip("MS-Human-700 not found (../shared/models/ms-human-700 or HBC_MS_HUMAN_700)")
-    from hbc.config import effective_config
-    from hbc.trial import run_trial
+    from hbc.runner import run_seed
+    from hbc.trial_setup import prepare
 
-    model, profile, _ = build("ms-human-700", ms_human_path, Condition("exo", {}, None, EXO))
-    config = effective_config(profile.raw.get("settings"),
-                              {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}})
-    result = run_trial(model, profile, config, 1, 0.04, exo=EXO)
+    setup = prepare("ms-human-700", Condition("exo", {}, None, EXO),
+                    {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}},
+                    ms_human_path)
+    result = run_seed(setup, 1, 0.04)
     torque = np.array(result.frames.exo_torque)
     assert torque.shape == (len(result.frames.time), 2) and np.abs(torque).max() > 0
     assert np.abs(torque).max() <= 40.0

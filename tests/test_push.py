@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from hbc.config import effective_config
 from hbc.errors import ConfigError, HbcError
-from hbc.model import Condition, build
+from hbc.model import Condition
 from hbc.push import Push
-from hbc.simulate import condition_changes
-from hbc.trial import run_trial
+from hbc.runner import run_seed
+from hbc.summary import condition_changes
+from hbc.trial_setup import prepare
 
 FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}}
 
@@ -36,24 +36,21 @@ def test_directions_are_recorded_with_the_trial():
 
 
 @pytest.fixture(scope="module")
-def myofullbody():
-    return build("myofullbody")
+def quiet():
+    return prepare("myofullbody", values=FAST)
 
 
-def test_a_push_moves_the_body_it_is_applied_to(myofullbody):
-    model, profile, _ = myofullbody
-    config = effective_config(None, FAST)
+def test_a_push_moves_the_body_it_is_applied_to(quiet):
     push = Push((0.02,), 400.0, 0.04, "pelvis")
-    quiet = run_trial(model, profile, config, 5, 0.08)
-    pushed = run_trial(model, profile, config, 5, 0.08, push=push)
-    np.testing.assert_array_equal(quiet.frames.qpos[5], pushed.frames.qpos[5])  # same until the push
-    dv = np.array(pushed.frames.com_velocity[-1]) - np.array(quiet.frames.com_velocity[-1])
+    quiet_result = run_seed(quiet, 5, 0.08)
+    pushed = run_seed(quiet.with_condition(Condition("pushed", {}, push)), 5, 0.08)
+    np.testing.assert_array_equal(quiet_result.frames.qpos[5], pushed.frames.qpos[5])  # same until the push
+    dv = np.array(pushed.frames.com_velocity[-1]) - np.array(quiet_result.frames.com_velocity[-1])
     direction = push.schedule(5)[0][2][:2] / 400.0
     assert dv @ direction > 0.05  # m/s along the push (impulse 16 N·s on ~70 kg: ~0.2 m/s)
     assert abs(direction[0] * dv[1] - direction[1] * dv[0]) < 0.5 * (dv @ direction)
 
 
-def test_unknown_push_body(myofullbody):
-    model, profile, _ = myofullbody
+def test_unknown_push_body(quiet):
     with pytest.raises(HbcError, match="push body 'tail'"):
-        run_trial(model, profile, effective_config(None, FAST), 1, 0.01, push=Push((0.0,), 1.0, 0.1, "tail"))
+        run_seed(quiet.with_condition(Condition("pushed", {}, Push((0.0,), 1.0, 0.1, "tail"))), 1, 0.01)

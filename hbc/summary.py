@@ -1,39 +1,19 @@
-"""A seeded trial from names to records: build the model, run, find events, write Parquet."""
+"""A trial's row: what it was (model, condition, seed, settings, versions) and what happened
+(the events of a fall, its contact, impact, direction and the feet's slide)."""
 
 from __future__ import annotations
 
 import json
-import uuid
-from pathlib import Path
 
 import numpy as np
 
 from . import records
-from .config import HbcConfig, effective_config
-from .errors import HbcError
-from .events import MIN_DURATION, direction_class, fall_direction, fall_events, feet_slide
-from .model import Condition, build
-from .trial import Progress, run_trial
+from .events import direction_class, fall_direction, fall_events, feet_slide
+from .model import Condition
 
 
 def trial_id(model: str, condition: str, seed: int) -> str:
     return f"{model}/{condition}/{seed}"
-
-
-def weakened(applied: dict[str, float]) -> tuple[str, ...]:
-    """The muscles a condition weakened (factor below 1), from its applied changes."""
-    return tuple(m for m, factor in applied.items() if factor < 1)
-
-
-def believed_muscles(config: HbcConfig, applied: dict, condition: Condition, model_name, model_path, profile_path):
-    """The muscles the controller inverts: None (the model's own) unless the controller does
-    not know of the condition's weakened muscles; then those of the model before it weakened them."""
-    if config.controller.knows_injury or not weakened(applied):
-        return None
-    from .model import load_model, profile_source
-    from .muscle import MuscleParams
-
-    return MuscleParams.from_model(load_model(profile_source(model_name, profile_path), model_path, exo=condition.exo))
 
 
 def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
@@ -89,9 +69,9 @@ def fall_measures(result, profile) -> dict:
     return row
 
 
-def summarise(result, profile, condition: Condition, applied: dict, seed: int,
-              duration: float, config: HbcConfig) -> dict:
+def summarise(result, setup, seed: int, duration: float) -> dict:
     """The trial's row (records.TRIAL_SCHEMA)."""
+    profile, condition, applied, config = setup.profile, setup.condition, setup.applied, setup.config
     p = config.planner
     return {
         "trial_id": trial_id(profile.name, condition.name, seed), "model": profile.name,
@@ -117,42 +97,3 @@ def frame_metadata(model, profile) -> dict:
         "forward": [float(x) for x in profile.forward],
         "timestep": model.opt.timestep,
     }
-
-
-def simulate(model_name: str, condition: Condition, seed: int, duration: float, values: dict | None,
-             out: str | Path, model_path=None, profile_path=None, show_progress: bool = True,
-             stop_requested=None) -> dict:
-    """values: settings as a mapping (config file and --set); the profile's settings fill in.
-    Writes out and its frames file together: both or neither, and both carry one record id."""
-    check_duration(duration)
-    check_seed(seed)
-    for path in (out, records.frames_path(out)):
-        records.writable(path)
-    model, profile, applied = build(model_name, model_path, condition, profile_path)
-    config = effective_config(profile.raw.get("settings"), values)
-    progress = Progress(duration) if show_progress else None
-    result = run_trial(model, profile, config, seed, duration, progress, push=condition.push, exo=condition.exo,
-                       stop_requested=stop_requested, weakened=weakened(applied),
-                       believed=believed_muscles(config, applied, condition, model_name, model_path, profile_path))
-    row = summarise(result, profile, condition, applied, seed, duration, config)
-    meta = {**frame_metadata(model, profile), "start_support_points": result.start_support_points.tolist(),
-            "record_id": uuid.uuid4().hex}
-    frames = records.with_metadata(records.frames_table(row["trial_id"], result.frames), meta)
-    summary = records.with_metadata(records.trial_table([row]), meta)
-    records.atomic_writes([(records.frames_path(out), records.parquet_writer(frames)),
-                           (out, records.parquet_writer(summary))])
-    return row
-
-
-SEED_MAX = 2**63 - 1  # seeds are stored as int64
-
-
-def check_duration(duration: float) -> None:
-    if not (np.isfinite(duration) and duration >= MIN_DURATION):
-        raise HbcError(f"bad value --duration {duration}: must be a finite number of seconds >= {MIN_DURATION} "
-                       "(the body settles onto the floor over its first ~30 ms)")
-
-
-def check_seed(seed: int) -> None:
-    if not (isinstance(seed, int) and 0 <= seed <= SEED_MAX):
-        raise HbcError(f"bad value --seed {seed}: must be an integer in [0, 2**63 - 1]")

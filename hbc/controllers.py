@@ -1,0 +1,186 @@
+"""Controllers behind one interface. A trial resets its controller with the start state and
+the trial's random stream, then calls `step` on every physics step, after mj_step1 has
+computed the muscle lengths and velocities the controls depend on; `step` writes data.ctrl.
+
+- `hbc`: the paper's method. MPPI over target joint coordinates z (and the exoskeleton's
+  pelvis-tilt target, with one) plans every `planner.execution` seconds from the measured
+  state; the low-level controller drives the muscles toward the lengths of the plan's mean.
+- `posture`: the low-level controller holding the natural posture, no planner.
+- `passive`: no muscle control.
+- `sac`: a trained SAC policy (hbc/rl.py).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from .controller import LowLevelController
+from .errors import ConfigError
+from .exo import ExoPolicy
+from .mj import muscle_actuators
+from .planner import MPPI
+from .rollout import Rollouts
+
+
+class Controller:
+    """The interface: reset per trial, then one control step per physics step."""
+
+    plan_cost = math.nan  # the last plan's best cost (planners only), recorded with every frame
+
+    def reset(self, data: mujoco.MjData, rng: np.random.Generator) -> None:
+        pass
+
+    def step(self, data: mujoco.MjData) -> None:
+        raise NotImplementedError
+
+    def weakened_saturation(self) -> float | None:
+        """Share of control steps on which a weakened muscle was asked for activation >= 1
+        (None when nothing was weakened or no muscle was driven toward a target)."""
+        return None
+
+
+class Passive(Controller):
+    def __init__(self, setup):
+        self.muscles = muscle_actuators(setup.model)
+
+    def step(self, data):
+        data.ctrl[self.muscles] = 0.0
+
+
+class MuscleLengthTracking(Controller):
+    """The low-level controller driving every muscle toward a target length."""
+
+    def __init__(self, setup):
+        self.setup = setup
+        self.kinematics = setup.kinematics
+        self.low_level = LowLevelController(setup.model, setup.config.controller, setup.model.opt.timestep,
+                                            setup.believed)
+        self.ids = self.low_level.ids
+        weakened = [setup.model.actuator(m).id for m in setup.weakened]
+        self.watched = np.flatnonzero(np.isin(self.ids, weakened))  # positions among the driven muscles
+        self.target_length = None
+
+    def lengths_at(self, z: np.ndarray) -> np.ndarray:
+        """(n, muscles) muscle lengths of the postures whose planned joints are z (n, nz)."""
+        k = self.kinematics
+        return k.actuator_lengths(k.target_qpos(z))[:, self.ids]
+
+    def reset(self, data, rng):
+        self.saturated_steps = self.controlled_steps = 0
+
+    def track(self, data) -> None:
+        data.ctrl[self.ids], demanded = self.low_level.control_data(self.target_length, data)
+        if len(self.watched):
+            self.saturated_steps += bool((demanded[self.watched] >= 1.0).any())
+            self.controlled_steps += 1
+
+    def weakened_saturation(self):
+        return self.saturated_steps / self.controlled_steps if self.controlled_steps else None
+
+
+class PostureHold(MuscleLengthTracking):
+    def __init__(self, setup):
+        super().__init__(setup)
+        p = setup.profile
+        self.posture_length = self.lengths_at(p.q_ref[p.planned_qpos][None])[0]
+
+    def reset(self, data, rng):
+        super().reset(data, rng)
+        self.target_length = self.posture_length
+
+    def step(self, data):
+        self.track(data)
+
+
+class HBC(MuscleLengthTracking):
+    """The planner owns its rollouts, its kinematics and its warm start (the mean it carries
+    from plan to plan)."""
+
+    def __init__(self, setup):
+        super().__init__(setup)
+        model, profile, config, exo = setup.model, setup.profile, setup.config, setup.condition.exo
+        self.model, self.profile, self.config = model, profile, config
+        self.exo = ExoPolicy(model, profile, exo) if exo else None
+        self.rollouts = Rollouts(model, profile, config, setup.cost, self.exo, setup.believed)
+        self.nz = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton
+        lo, hi = profile.planned_range.T
+        self.sigma0 = profile.planned_sigma
+        self.start_mean = profile.q_ref[profile.planned_qpos].copy()
+        if exo:
+            lo, hi = np.append(lo, -exo.tilt_range), np.append(hi, exo.tilt_range)
+            self.sigma0 = np.append(self.sigma0, exo.tilt_sigma)
+            self.start_mean = np.append(self.start_mean, 0.0)
+        self.lower, self.upper = lo, hi
+        self.exec_steps = max(1, int(round(config.planner.execution / model.opt.timestep)))
+        self.state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
+
+    def reset(self, data, rng):
+        super().reset(data, rng)
+        self.planner = MPPI(self.config.planner, self.sigma0, self.lower, self.upper, rng)
+        self.mean = self.start_mean.copy()
+        self.sigma = None
+        self.exo_target = None
+        self.plan_cost = math.nan
+        self.steps = 0
+
+    def exo_targets(self, z: np.ndarray):
+        """Per sample: the exoskeleton's hip-flexion targets (n, 2) and pelvis-tilt target (n,)."""
+        return (self.exo.hip_targets(z[:, :self.nz]), z[:, self.nz]) if self.exo else None
+
+    def plan(self, data) -> None:
+        """MPPI from the measured state. A push is a disturbance the planner does not know of."""
+        model = self.model
+        applied = data.xfrc_applied.copy()
+        data.xfrc_applied[:] = 0
+        mujoco.mj_getState(model, data, self.state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        data.xfrc_applied[:] = applied
+
+        def score(z):
+            return self.rollouts.costs(self.state, self.lengths_at(z[:, :self.nz]), exo_targets=self.exo_targets(z))
+
+        warm = self.config.planner.warm_start
+        result = self.planner.optimise(score, self.mean, self.sigma if warm else None)
+        if warm:
+            self.mean, self.sigma = result.mean, None
+        self.plan_cost = result.best_cost
+        self.target_length = self.lengths_at(result.mean[None, :self.nz])[0]
+        self.exo_target = self.exo_targets(result.mean[None])
+
+    def step(self, data):
+        if self.steps % self.exec_steps == 0:
+            self.plan(data)
+        self.steps += 1
+        self.track(data)
+        if self.exo:
+            p = self.profile.pelvis
+            data.ctrl[self.exo.ids] = self.exo.torque(data.qpos, data.qvel, data.xmat[p], data.cvel[p, :3],
+                                                      *self.exo_target)[0]
+
+
+def _sac(setup, policy=None, sac_settings=None):
+    from .rl import SacController
+
+    if policy is None:
+        raise ConfigError("controller sac needs a trained policy (--policy, or the workflow's train_sac rule)")
+    return SacController(setup, policy, sac_settings)
+
+
+# name -> factory(setup, **options): the CLI's --controller, the baselines and the study
+# config's baselines.controllers all read this
+CONTROLLERS = {"hbc": HBC, "posture": PostureHold, "passive": Passive, "sac": _sac}
+BASELINES = ("posture", "passive", "sac")  # what HBC is compared with
+
+
+def check_name(name: str, where: str = "controller") -> str:
+    if name not in CONTROLLERS:
+        raise ConfigError(f"unknown {where} {name!r} (known: {', '.join(CONTROLLERS)})")
+    return name
+
+
+def make(name: str, setup, **options) -> Controller:
+    """The named controller for trials of setup (built once, reset for every trial)."""
+    factory = CONTROLLERS[check_name(name)]
+    return factory(setup, **options)

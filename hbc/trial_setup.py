@@ -1,0 +1,65 @@
+"""One trial setup: the model built for a condition, its profile, the changes applied, the
+effective settings and the muscles the low-level controller inverts. Every trial, seed
+runner, tuning, benchmark and training starts from one."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from dataclasses import dataclass
+
+import mujoco
+
+from .config import HbcConfig, effective_config
+from .cost import BalanceCost
+from .model import Condition, build, load_model, profile_source, standing_height
+from .muscle import MuscleParams
+from .posture import PostureKinematics
+from .profile import Profile
+
+
+@dataclass(frozen=True)
+class TrialSetup:
+    model: mujoco.MjModel
+    profile: Profile
+    condition: Condition
+    applied: dict[str, float]  # actuator name -> force factor the condition applied
+    config: HbcConfig
+    # the muscles the low-level controller inverts: None for the model's own; those of the
+    # model before the condition weakened them when the controller does not know of it
+    believed: MuscleParams | None
+
+    @property
+    def weakened(self) -> tuple[str, ...]:
+        """The muscles the condition weakened (factor below 1)."""
+        return tuple(m for m, factor in self.applied.items() if factor < 1)
+
+    @functools.cached_property
+    def kinematics(self) -> PostureKinematics:
+        return PostureKinematics(self.model, self.profile)
+
+    @functools.cached_property
+    def cost(self) -> BalanceCost:
+        return BalanceCost(self.profile, self.config.cost, standing_height(self.model, self.profile))
+
+    def with_condition(self, condition: Condition) -> "TrialSetup":
+        """The same built model under another condition that changes nothing in the model
+        (another exoskeleton's gains at the same torque limit, another push)."""
+        return dataclasses.replace(self, condition=condition)
+
+    def with_values(self, values: dict | None) -> "TrialSetup":
+        """The same model with other settings over the profile's."""
+        return dataclasses.replace(self, config=effective_config(self.profile.raw.get("settings"), values))
+
+
+def prepare(model_name: str | None = None, condition: Condition | None = None, values: dict | None = None,
+            model_path=None, profile_path: str | None = None) -> TrialSetup:
+    """values: settings as a mapping (a config file and --set); the profile's settings fill in."""
+    condition = condition or Condition()
+    model, profile, applied = build(model_name, model_path, condition, profile_path)
+    config = effective_config(profile.raw.get("settings"), values)
+    believed = None
+    if not config.controller.knows_injury and any(f < 1 for f in applied.values()):
+        believed = MuscleParams.from_model(load_model(profile_source(model_name, profile_path), model_path,
+                                                      exo=condition.exo))
+    return TrialSetup(model, profile, condition, applied, config, believed)
