@@ -2,7 +2,7 @@
 
     python benchmarks/dag_scale.py [--study config/paper.yaml] [--model-path MJCF]
 
-Dry-runs the study with the local executor and with profiles/slurm (where the analysis
+Dry-runs the study with the local executor and with cluster/slurm (where the analysis
 rules are one group job), each twice, and prints wall seconds, job counts and the ratio to
 the default study's dry run measured in the same run. Target: the paper config under 60 s.
 """
@@ -39,7 +39,7 @@ def main():
     print(f"study {a.study}; {os.cpu_count()} cores")
     base_wall, base_counts, _ = min(dry_run("config/config.yaml", ["--cores", "2"]) for _ in range(2))
     print(f"default study, local: {base_wall:6.2f} s, {base_counts.get('total')} jobs")
-    for label, extra in (("local", ["--cores", "16"]), ("slurm profile", ["--workflow-profile", "profiles/slurm"])):
+    for label, extra in (("local", ["--cores", "16"]), ("slurm", ["--workflow-profile", "cluster/slurm"])):
         runs = [dry_run(a.study, extra, study_args) for _ in range(2)]
         wall, counts, out = min(runs, key=lambda r: r[0])
         groups = len(re.findall(r"Group job", out))

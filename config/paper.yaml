@@ -1,6 +1,6 @@
 # The paper's scale: 2,800 healthy and 1,280 injured trials of 5 s on MS-Human-700.
 #   snakemake --cores 16 --config study=config/paper.yaml model_path=/path/to/mj_fullbody_simple.xml
-# (or set HBC_MS_HUMAN_700); on SLURM add --workflow-profile profiles/slurm. `study=`: this
+# (or set HBC_MS_HUMAN_700); on SLURM add --workflow-profile cluster/slurm. `study=`: this
 # file replaces config/config.yaml instead of being merged over it.
 # On 2 cores this is weeks of compute (about 6 CPU-minutes per MS-Human-700 trial);
 # see README, "Running at scale".

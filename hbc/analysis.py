@@ -231,3 +231,22 @@ def paired_outcomes(pairs: list[dict], level: float = 0.95) -> dict:
             "only_without": only_without, "neither": int((~stood).all(axis=1).sum()),
             "mcnemar_p": float(p), "standing_gain_mean": mean,
             "standing_gain_low": mean - half, "standing_gain_high": mean + half}
+
+
+def region_grid(regions: dict) -> list[dict]:
+    """The balance regions' occupied cells, one row each: AP and ML centre (mm), frames,
+    density and whether the cell is inside the region."""
+    return [
+        {"condition": c, "ap_mm": ap, "ml_mm": ml, "frames": int(r["counts"][a, b]),
+         "density": float(r["density"][a, b]), "in_region": bool(r["mask"][a, b])}
+        for c, r in regions.items()
+        for a, ap in enumerate(0.5 * (r["edges"][0][:-1] + r["edges"][0][1:]))
+        for b, ml in enumerate(0.5 * (r["edges"][1][:-1] + r["edges"][1][1:]))
+        if r["density"][a, b] > 1e-9
+    ]
+
+
+def success_rates(outcomes: list[dict], first: str) -> list[dict]:
+    """Per condition (`first` first): trials, stood, and the Wilson interval of the rate."""
+    return [{"condition": r["condition"], "trials": r["trials"], "stood": r["stood"], **wilson(r["stood"], r["trials"])}
+            for r in sorted(outcomes, key=lambda r: r["condition"] != first)]

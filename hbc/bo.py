@@ -37,7 +37,7 @@ def _write_history(path, rows: list[dict], names: list[str]) -> None:
     schema = pa.schema([("iteration", pa.int64()), ("phase", pa.string()),
                         *[(n, pa.float64()) for n in names],
                         ("objective", pa.float64()), ("best_so_far", pa.float64()), ("wall_time", pa.float64())])
-    records.write_atomic(pa.Table.from_pylist(rows, schema=schema), path)
+    records.write_parquet(path, pa.Table.from_pylist(rows, schema=schema))
 
 
 def _initial_points(d: int, n: int, seed: int) -> np.ndarray:

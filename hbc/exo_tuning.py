@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import json
+import shutil
 import sys
+from pathlib import Path
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -22,6 +25,7 @@ from .errors import ConfigError
 from .exo import GAINS, Exoskeleton
 from .model import Condition
 from .push import Push
+from .records import atomic_writes
 from .runner import run_seed
 from .trial_setup import TrialSetup, prepare
 
@@ -67,3 +71,21 @@ def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: P
 
         return bo.optimise(objective, bounds, iterations, initial, history, seed=seed, log=log,
                            given=[reference] if reference else [])
+
+
+def tune_study(model_name: str, model_path, tuning_json: str, settings_json: str, best_out, history_out,
+               workers: int = 1, log=sys.stderr) -> list[dict]:
+    """The workflow's tuning (params of hbc/study_plan.py): the best gains as JSON, the history
+    as Parquet. The running history is kept beside the output under a name of its settings,
+    so an interrupted run resumes where it stopped."""
+    t = json.loads(tuning_json)
+    key = hashlib.sha256((model_name + tuning_json + settings_json).encode()).hexdigest()[:12]
+    running = Path(history_out).with_name(f".bo_history-{key}.parquet")
+    rows = tune(model_name, model_path, Exoskeleton.from_spec("exoskeleton.device", t["device"]), t["bounds"],
+                Push.from_spec("exoskeleton.tuning.push", t["push"]) if t["push"] else None, t["seeds"],
+                t["duration"], json.loads(settings_json), t["iterations"], t["initial"], running, seed=t["seed"],
+                workers=workers, log=log, reference=t.get("reference"))
+    gains = {**t["device"], **bo.best(rows, list(t["bounds"]))}
+    atomic_writes([(best_out, lambda tmp: Path(tmp).write_text(json.dumps(gains, indent=2, sort_keys=True))),
+                   (history_out, lambda tmp: shutil.copyfile(running, tmp))])
+    return rows

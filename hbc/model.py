@@ -148,9 +148,9 @@ def place_on_ground(model: mujoco.MjModel, data: mujoco.MjData, profile: Profile
 
 def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
     """Head height above the feet in the natural standing posture (the cost's C_H target)."""
-    ref = mujoco.MjData(model)
-    ref.qpos[:] = profile.q_ref
-    place_on_ground(model, ref, profile)
-    mujoco.mj_kinematics(model, ref)
+    placed = mujoco.MjData(model)
+    placed.qpos[:] = profile.q_ref
+    place_on_ground(model, placed, profile)
+    ref = posed(model, placed.qpos)
     ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
     return float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())

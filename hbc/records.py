@@ -195,11 +195,11 @@ def parquet_writer(table: pa.Table):
     return lambda tmp: pq.write_table(table, tmp, compression="zstd", write_page_checksum=True)
 
 
-def write_atomic(table: pa.Table, path: str | os.PathLike) -> None:
+def write_parquet(path: str | os.PathLike, table: pa.Table) -> None:
     atomic_write(path, parquet_writer(table))
 
 
-def write_frame_atomic(frame, path: str | os.PathLike) -> None:
+def write_dataframe(path: str | os.PathLike, frame) -> None:
     """A polars DataFrame as .parquet or .csv (by the suffix of path)."""
     if str(path).endswith(".csv"):
         atomic_write(path, frame.write_csv)

@@ -121,7 +121,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     from stable_baselines3 import SAC
     from stable_baselines3.common.callbacks import BaseCallback
 
-    from .records import atomic_write, write_frame_atomic
+    from .records import atomic_write, write_dataframe
 
     torch.set_num_threads(1)
     env = BalanceEnv(setup, settings)
@@ -156,7 +156,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
                  Path(tmp).with_suffix(".zip").replace(tmp))
     curve = pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64, "return": pl.Float64,
                                            "seconds": pl.Float64, "wall_s": pl.Float64})
-    write_frame_atomic(curve, curve_out)
+    write_dataframe(curve_out, curve)
     return {"episodes": len(episodes), "wall_s": time.perf_counter() - start}
 
 

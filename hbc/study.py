@@ -12,6 +12,7 @@ import math
 import sys
 
 from .config import effective_config
+from .controllers import check_name
 from .errors import ConfigError
 from .exo import Exoskeleton
 from .model import Condition
@@ -140,6 +141,8 @@ def check_study(study: dict, config_files=()) -> dict:
                 body_names.add((name, condition.push.body))
     if exo:
         _check_exoskeleton(exo, conditions)
+    for name in (study.get("baselines") or {}).get("controllers", []):
+        check_name(name, "controller in baselines.controllers")
     if muscle_names or body_names:  # names only the model knows
         model = load_model(study["model"], study.get("model_path"))
         actuators = {model.actuator(i).name for i in range(model.nu)}

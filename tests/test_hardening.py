@@ -94,7 +94,7 @@ def test_outputs_follow_the_umask(tmp_path):
     for mask, mode in ((0o022, 0o644), (0o077, 0o600), (0o002, 0o664)):
         old = os.umask(mask)
         try:
-            records.write_atomic(pa.table({"a": [1]}), tmp_path / f"t{mask}.parquet")
+            records.write_parquet(tmp_path / f"t{mask}.parquet", pa.table({"a": [1]}))
             records.atomic_write(tmp_path / f"f{mask}.txt", lambda tmp: Path(tmp).write_text("x"))
         finally:
             os.umask(old)
@@ -153,7 +153,7 @@ def _flip_a_byte(path: Path) -> None:
 
 def test_a_flipped_byte_is_found_and_the_file_named(tmp_path):
     path = tmp_path / "shard-0.parquet"
-    records.write_atomic(pa.table({"x": np.random.default_rng(0).normal(size=50_000)}), path)
+    records.write_parquet(path, pa.table({"x": np.random.default_rng(0).normal(size=50_000)}))
     records.verify_parquet([path])
     _flip_a_byte(path)
     with pytest.raises(HbcError, match=r"damaged Parquet file .*shard-0.parquet .*rebuild it: rm .*shard-0"):
@@ -166,9 +166,8 @@ def test_the_workflow_reads_no_damaged_shard(tmp_path):
     from hbc import database
 
     trials, frames = tmp_path / "trials.parquet", tmp_path / "frames.parquet"
-    records.write_atomic(records.trial_table([{"trial_id": "a"}]), trials)
-    records.write_atomic(pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}),
-                         frames)
+    records.write_parquet(trials, records.trial_table([{"trial_id": "a"}]))
+    records.write_parquet(frames, pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}))
     database.connect([trials], [frames]).close()
     _flip_a_byte(frames)
     with pytest.raises(HbcError, match=r"damaged Parquet file .*frames.parquet .*rm .*frames.parquet && snakemake"):
@@ -177,7 +176,7 @@ def test_the_workflow_reads_no_damaged_shard(tmp_path):
 
 def test_a_truncated_file_is_found_by_its_footer(tmp_path):
     path = tmp_path / "shard-1.parquet"
-    records.write_atomic(pa.table({"x": np.arange(1000.0)}), path)
+    records.write_parquet(path, pa.table({"x": np.arange(1000.0)}))
     records.check_footers([path, tmp_path / "not-yet-written.parquet"], "rm {path}")
     path.write_bytes(path.read_bytes()[:-100])
     with pytest.raises(HbcError, match=r"shard-1.parquet .*rebuild it: rm "):
@@ -274,6 +273,6 @@ def test_a_summary_and_frames_of_different_runs_are_refused(tmp_path):
         b"hbc.record_id"]
     # a run killed between its two renames: new frames beside the old summary
     frames = records.read_table(records.frames_path(out))
-    records.write_atomic(records.with_metadata(frames, {"record_id": "another-run"}), records.frames_path(out))
+    records.write_parquet(records.frames_path(out), records.with_metadata(frames, {"record_id": "another-run"}))
     with pytest.raises(HbcError, match="not from the same run"):
         load_trial(str(out))

@@ -33,7 +33,7 @@ def _frames(n=3, nq=4, nm=2):
 def test_frames_round_trip_through_parquet(tmp_path):
     table = records.with_metadata(records.frames_table("m/healthy/1", _frames()), {"muscles": ["a", "b"]})
     path = tmp_path / "t.frames.parquet"
-    records.write_atomic(table, path)
+    records.write_parquet(path, table)
     back = records.read_table(path)
     assert back.schema.equals(records.FRAME_SCHEMA, check_metadata=False)
     assert records.metadata(back)["muscles"] == ["a", "b"]
@@ -56,7 +56,7 @@ def test_frames_without_an_exoskeleton_have_empty_exo_lists():
 def test_trial_rows_follow_the_schema(tmp_path):
     row = {f.name: None for f in records.TRIAL_SCHEMA}
     row.update(trial_id="x", model="myofullbody", condition="healthy", seed=3, outcome="stood")
-    records.write_atomic(records.trial_table([row]), tmp_path / "t.parquet")
+    records.write_parquet(tmp_path / "t.parquet", records.trial_table([row]))
     back = pq.read_table(tmp_path / "t.parquet")
     assert back.schema.equals(records.TRIAL_SCHEMA, check_metadata=False)
     assert back.to_pylist()[0]["seed"] == 3
@@ -68,7 +68,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
 
     monkeypatch.setattr(pq, "write_table", boom)
     with pytest.raises(KeyboardInterrupt):
-        records.write_atomic(pa.table({"a": [1]}), tmp_path / "x.parquet")
+        records.write_parquet(tmp_path / "x.parquet", pa.table({"a": [1]}))
     assert list(tmp_path.iterdir()) == []
 
 

@@ -1,4 +1,4 @@
-"""The tiny study through `snakemake --executor slurm` with profiles/slurm, on a one-node
+"""The tiny study through `snakemake --executor slurm` with cluster/slurm, on a one-node
 SLURM cluster started here, gives the same records as the local run."""
 
 import json
@@ -30,7 +30,7 @@ def slurm(tmp_path_factory):
 
 def test_tiny_study_on_slurm_equals_the_local_run(slurm, study, tmp_path):
     wd = copy_workflow(tmp_path / "wf")
-    r = subprocess.run([*SNAKEMAKE, "--workflow-profile", "profiles/slurm", "--config", "study=config/tiny.yaml",
+    r = subprocess.run([*SNAKEMAKE, "--workflow-profile", "cluster/slurm", "--config", "study=config/tiny.yaml",
                         *TEST_CLUSTER_ARGS], cwd=wd, capture_output=True, text=True, timeout=900)
     log = r.stdout + r.stderr
     assert r.returncode == 0, log[-4000:]

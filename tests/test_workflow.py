@@ -275,29 +275,12 @@ def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
     assert {"tune_exo", "exo_bo_figure", "push_test"} <= {r for r, _ in jobs}
 
 
+# the checks themselves are unit-tested in test_study_plan.py; these show the workflow runs them
 @pytest.mark.parametrize("bad, message", [
     ("duration: -1", "exclusiveMinimum"),
     ("model: robot-dog", "unknown model or profile 'robot-dog'"),
-    ("settings: {planner: {particles: 0}}", "planner.particles=0"),
-    ("conditions: {injured: {trials: 1, muscle_force_scale: {quads.left: 0.5}}}", "no muscle group 'quads.left'"),
-    ("analysis: {quiet_conditions: [nope]}", "no condition named 'nope'"),
-    ("conditions: {exo_on: {trials: 1, exo: {kp: 3}}}", "unknown config key conditions.exo_on.exo.kp"),
-    ("conditions: {pushed: {trials: 1, push: {times: [1], force: 10}}}", "duration"),
-    ("conditions: {injured: {trials: 1, muscle_force_scale: {recfem_x: 0.5}}}", "no muscle 'recfem_x'"),
-    ("conditions: {injured: {trials: 1, muscle_force_scale: {rectus_femoris: 0.5}}}", "needs its side"),
-    ("conditions: {injured: {trials: 1, muscle_force_scale: {rectus_femoris.left: .nan}}}",
-     "rectus_femoris.left=nan: must be a finite number"),
     ("conditions: {pushed: {trials: 1, push: {times: [0.02], force: 10, duration: 0.01, body: wing}}}",
      "no body 'wing'"),
-    ("conditions: {pushed: {trials: 1, push: {times: [5.0], force: 10, duration: 0.01}}}",
-     "at or after the trial's end"),
-    ("duration: .nan", "duration=nan"),
-    ("duration: 0.01", "settles onto the floor"),
-    ("exoskeleton: {push_test: {without: nope}}", "push_test.without: no condition named 'nope'"),
-    ("exoskeleton: {bounds: {kp_e: [200, 0]}}", "exoskeleton.bounds.kp_e: [200, 0] is not an interval"),
-    ("exoskeleton: {tuning: {initial: 5}}", "initial=5 is more than iterations=3"),
-    ("exoskeleton: {tuning: {reference: {kp_x: 0}}}", "reference must give exactly"),
-    ("exoskeleton: {tuning: {reference: {kp_e: 500}}}", "reference: outside the optimisation bounds"),
     ("conditions: {healthy: {trials: 1}, healthy: {trials: 2}}", "key 'healthy' given twice (line 1"),
 ])
 def test_bad_config_fails_before_any_job(study, tmp_path, bad, message):
@@ -335,7 +318,7 @@ def test_lint_and_format():
 def test_jobs_ask_for_what_hbc_resources_computes(tmp_path):
     from workflow_util import copy_workflow
 
-    from hbc import resources
+    from hbc import job_resources as resources
     from hbc.config import effective_config
 
     wd = copy_workflow(tmp_path / "wf")
@@ -347,3 +330,29 @@ def test_jobs_ask_for_what_hbc_resources_computes(tmp_path):
     assert int(shard.group(1)) == resources.runtime_minutes("myofullbody", settings, cfg["duration"])
     assert int(shard.group(2)) == resources.memory_mb("myofullbody", cfg["duration"])
     assert re.search(r"mem_mb=\d+.*runtime=\d+|runtime=\d+.*mem_mb=\d+", blocks["events"])
+
+
+def test_a_workflow_script_runs_by_hand_for_debugging(study):
+    """python workflow/scripts/<rule>.py [wildcards] study=...: the job Snakemake would run, its log written."""
+    events = study / "results/tables/events.csv"
+    before, stat = events.read_text(), events.stat()
+    log = study / "results/logs/events.log"
+    log.unlink()
+    try:
+        events.unlink()
+        r = subprocess.run([sys.executable, "workflow/scripts/events.py", "study=config/tiny.yaml"], cwd=study,
+                           capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        assert events.read_text() == before and log.exists()
+    finally:
+        os.utime(events, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    code = ("import json; from hbc.workflow_script import mock_job; "
+            "j = mock_job('simulate_shard', ['condition=injured', 'shard=0', 'study=config/tiny.yaml']); "
+            "print(json.dumps([list(j.params.seeds), j.output.trials, j.log[0]]))")
+    r = subprocess.run([sys.executable, "-c", code], cwd=study, capture_output=True, text=True, timeout=300)
+    seeds, trials, shard_log = json.loads(r.stdout.strip().splitlines()[-1])
+    healthy = pl.read_parquet(study / "results/trials/condition=healthy/shard-0.parquet")["seed"].to_list()
+    assert seeds == healthy  # injured shares the healthy seeds
+    assert trials == str(study / "results/trials/condition=injured/shard-0.parquet")
+    assert shard_log.endswith("results/logs/simulate_shard/injured/shard-0.log")
+    assert planned_jobs(study) == []

@@ -10,7 +10,7 @@ from polars.testing import assert_frame_equal
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-WORKFLOW_FILES = ("Snakefile", "workflow", "config", "data", "envs", "profiles")
+WORKFLOW_FILES = ("Snakefile", "workflow", "config", "data", "envs", "cluster")
 
 
 def copy_workflow(dest: Path) -> Path:

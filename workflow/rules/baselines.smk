@@ -9,21 +9,21 @@ rule train_sac:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=sac_mem_mb,
-        runtime=sac_runtime,
+        mem_mb=PLAN.sac_mem_mb,
+        runtime=PLAN.sac_runtime,
     params:
         code=hbc_code("train_sac.py"),
         model=config["model"],
         model_path=config.get("model_path"),
-        sac=json.dumps(BASELINES.get("sac", {}), sort_keys=True),
-        settings=json.dumps(config.get("settings", {}), sort_keys=True),
+        sac=PLAN.sac_params(),
+        settings=PLAN.settings(),
     script:
         "../scripts/train_sac.py"
 
 
 rule evaluate_baseline:
     input:
-        unpack(baseline_policy_input),
+        unpack(PLAN.baseline_policy_input),
     output:
         "results/baselines/{controller}.parquet",
     log:
@@ -33,25 +33,23 @@ rule evaluate_baseline:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=baseline_mem_mb,
-        runtime=baseline_runtime,
+        mem_mb=PLAN.baseline_mem_mb,
+        runtime=PLAN.baseline_runtime,
     params:
         code=hbc_code("evaluate_baseline.py"),
         model=config["model"],
         model_path=config.get("model_path"),
-        seeds=BASELINE_SEEDS,
+        seeds=PLAN.baseline_seeds,
         duration=BASELINES.get("duration"),
-        sac=json.dumps(BASELINES.get("sac", {}), sort_keys=True),
-        settings=json.dumps(config.get("settings", {}), sort_keys=True),
+        sac=PLAN.sac_params(),
+        settings=PLAN.settings(),
     script:
         "../scripts/evaluate_baseline.py"
 
 
 rule standing_duration:
     input:
-        trials=expand(
-            "results/baselines/{c}.parquet", c=BASELINES.get("controllers", [])
-        ),
+        trials=PLAN.baseline_files(),
     output:
         png=report(
             "results/figures/standing_duration.png",
@@ -67,8 +65,8 @@ rule standing_duration:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("standing_duration.py"),
         controllers=BASELINES.get("controllers", []),
@@ -92,8 +90,8 @@ rule sac_training:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("sac_training.py"),
     script:

@@ -1,6 +1,6 @@
 rule claims:
     input:
-        unpack(claims_inputs),
+        unpack(PLAN.claims_inputs),
         com_sql="workflow/sql/standing_com.sql",
         muscles_sql="workflow/sql/standing_muscles.sql",
         pairs_sql="workflow/sql/push_pairs.sql",
@@ -21,19 +21,19 @@ rule claims:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("claims.py"),
         model=config["model"],
-        reference=REFERENCE,
-        injured=INJURED,
+        reference=PLAN.reference,
+        injured=PLAN.injured,
         duration=config["duration"],
         settle=ANALYSIS["settle_time"],
         mass=ANALYSIS["balance_region_mass"],
         bin=ANALYSIS["balance_region_bin"],
         controllers=BASELINES.get("controllers", []),
         limit=BASELINES.get("duration"),
-        exo=[EXO["push_test"]["without"], EXO["push_test"]["with"]] if EXO else [],
+        exo=PLAN.push_test_conditions(),
     script:
         "../scripts/claims.py"

@@ -1,6 +1,6 @@
 rule database:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
     output:
         "results/hbc.duckdb",
     log:
@@ -10,8 +10,8 @@ rule database:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("database.py"),
     script:

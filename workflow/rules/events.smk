@@ -1,6 +1,6 @@
 rule events:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
         events_sql="workflow/sql/events.sql",
         summary_sql="workflow/sql/fall_summary.sql",
     output:
@@ -14,8 +14,8 @@ rule events:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("events.py"),
     script:

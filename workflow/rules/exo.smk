@@ -12,14 +12,14 @@ rule tune_exo:
         "../../envs/hbc.yaml"
     threads: EXO["tuning"]["workers"]
     resources:
-        mem_mb=tuning_mem_mb,
-        runtime=tuning_runtime,
+        mem_mb=PLAN.tuning_mem_mb,
+        runtime=PLAN.tuning_runtime,
     params:
         code=hbc_code("tune_exo.py"),
         model=config["model"],
         model_path=config.get("model_path"),
-        tuning=exo_tuning_params,
-        settings=json.dumps(config.get("settings", {}), sort_keys=True),
+        tuning=PLAN.exo_tuning_params,
+        settings=PLAN.settings(),
     script:
         "../scripts/tune_exo.py"
 
@@ -41,8 +41,8 @@ rule exo_bo_figure:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("exo_bo_figure.py"),
     script:
@@ -51,8 +51,8 @@ rule exo_bo_figure:
 
 rule push_test:
     input:
-        trials=push_test_files("trials"),
-        frames=push_test_files("frames"),
+        trials=PLAN.push_test_files("trials"),
+        frames=PLAN.push_test_files("frames"),
         muscles_sql="workflow/sql/push_muscles.sql",
         outcomes_sql="workflow/sql/push_outcomes.sql",
         pairs_sql="workflow/sql/push_pairs.sql",
@@ -79,8 +79,8 @@ rule push_test:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("push_test.py"),
         without=EXO["push_test"]["without"],

@@ -1,6 +1,6 @@
 rule com_trajectories:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
         sql="workflow/sql/com_paths.sql",
     output:
         png=report(
@@ -17,11 +17,11 @@ rule com_trajectories:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("com_trajectories.py"),
-        reference=REFERENCE,
+        reference=PLAN.reference,
         examples=ANALYSIS["com_examples"],
         model=config["model"],
     script:
@@ -30,7 +30,7 @@ rule com_trajectories:
 
 rule balance_region:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
         sql="workflow/sql/standing_com.sql",
     output:
         png=report(
@@ -48,13 +48,13 @@ rule balance_region:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("balance_region.py"),
-        reference=REFERENCE,
+        reference=PLAN.reference,
         settle=ANALYSIS["settle_time"],
-        conditions=QUIET,
+        conditions=PLAN.quiet,
         mass=ANALYSIS["balance_region_mass"],
         bin=ANALYSIS["balance_region_bin"],
         model=config["model"],
@@ -64,7 +64,7 @@ rule balance_region:
 
 rule contact_sites:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
         sql="workflow/sql/contact_sites.sql",
         clinical="data/reference/fall_impact_sites.csv",
     output:
@@ -82,8 +82,8 @@ rule contact_sites:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("contact_sites.py"),
         model=config["model"],
@@ -93,7 +93,7 @@ rule contact_sites:
 
 rule rectus_femoris:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
         sql="workflow/sql/standing_muscles.sql",
     output:
         png=report(
@@ -110,12 +110,12 @@ rule rectus_femoris:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("rectus_femoris.py"),
         settle=ANALYSIS["settle_time"],
-        conditions=QUIET,
+        conditions=PLAN.quiet,
         model=config["model"],
     script:
         "../scripts/rectus_femoris.py"
@@ -123,7 +123,7 @@ rule rectus_femoris:
 
 rule emg:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
         sql="workflow/sql/standing_muscles.sql",
         reference="data/reference/emg_quiet_standing.csv",
     output:
@@ -141,12 +141,12 @@ rule emg:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=analysis_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.analysis_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("emg.py"),
         settle=ANALYSIS["settle_time"],
-        conditions=QUIET,
+        conditions=PLAN.quiet,
         model=config["model"],
     script:
         "../scripts/emg.py"

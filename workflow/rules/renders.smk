@@ -1,8 +1,9 @@
 rule renders:
     input:
-        unpack(study_records),
+        unpack(PLAN.study_records),
+        sql=PLAN.render_sql(),
     output:
-        **render_outputs(),
+        **PLAN.render_outputs(),
     log:
         "results/logs/renders.log",
     benchmark:
@@ -10,11 +11,11 @@ rule renders:
     conda:
         "../../envs/hbc.yaml"
     resources:
-        mem_mb=render_mem_mb,
-        runtime=analysis_runtime,
+        mem_mb=PLAN.render_mem_mb,
+        runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("renders.py"),
-        picks=RENDER_PICKS,
+        picks=PLAN.render_picks,
         model_path=config.get("model_path"),
     script:
         "../scripts/renders.py"

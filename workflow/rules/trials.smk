@@ -1,6 +1,6 @@
 rule simulate_shard:
     input:
-        unpack(exo_gains_input),
+        unpack(PLAN.exo_gains_input),
     output:
         trials="results/trials/condition={condition}/shard-{shard}.parquet",
         frames="results/frames/condition={condition}/shard-{shard}.parquet",
@@ -12,15 +12,15 @@ rule simulate_shard:
         "../../envs/hbc.yaml"
     threads: config.get("threads_per_trial", 1)
     resources:
-        mem_mb=shard_mem_mb,
-        runtime=shard_runtime,
+        mem_mb=PLAN.shard_mem_mb,
+        runtime=PLAN.shard_runtime,
     params:
         code=hbc_code("simulate_shard.py"),
         model=config["model"],
         model_path=config.get("model_path"),
         duration=config["duration"],
-        seeds=shard_seeds,
-        condition=condition_changes,
-        settings=shard_settings,
+        seeds=PLAN.shard_seeds,
+        condition=PLAN.condition_changes,
+        settings=PLAN.shard_settings,
     script:
         "../scripts/simulate_shard.py"

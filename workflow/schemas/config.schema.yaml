@@ -80,7 +80,8 @@ properties:
       controllers:
         type: array
         minItems: 1
-        items: {enum: [hbc, posture, passive, sac]}
+        # names of hbc/controllers.py's CONTROLLERS registry, checked by hbc.study.check_study
+        items: {type: string}
       trials: {type: integer, minimum: 1}
       duration: {type: number, exclusiveMinimum: 0}
       sac:

@@ -5,13 +5,16 @@ import polars as pl
 
 from hbc import analysis, database, figures
 from hbc.profile import REGIONS
-from hbc.records import file_metadata, write_frame_atomic
+from hbc.records import file_metadata, write_dataframe
+from hbc.workflow_script import job_of
 
-i, o = snakemake.input, snakemake.output  # noqa: F821
+snakemake = job_of(globals())
+
+i, o = snakemake.input, snakemake.output
 forward = file_metadata(i.frames[0])["forward"]
 con = database.connect(i.trials, i.frames)
 counts, positions = analysis.contact_sites(database.run_sql_file(con, i.sql), forward)
 clinical = pl.read_csv(i.clinical).filter(pl.col("quantity") == "probability_of_impact").to_dicts()
 floats = ("fall_duration", "contact_force", "contact_force_bw", "impact_velocity_z")
-write_frame_atomic(pl.DataFrame(positions, schema_overrides={c: pl.Float64 for c in floats}), o.data)
+write_dataframe(o.data, pl.DataFrame(positions, schema_overrides={c: pl.Float64 for c in floats}))
 figures.save(figures.contact_sites(counts, positions, clinical, [r for r in REGIONS if r != "foot"]), o.png, o.pdf)

@@ -4,9 +4,12 @@ import polars as pl
 
 from hbc import analysis, database, figures
 from hbc.profile import load_profile_file
-from hbc.records import file_metadata, write_frame_atomic
+from hbc.records import file_metadata, write_dataframe
+from hbc.workflow_script import job_of
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+snakemake = job_of(globals())
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params
 profile = load_profile_file(p.model)
 muscles = file_metadata(i.frames[0])["muscles"]
 wanted = {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]}
@@ -15,5 +18,5 @@ con = database.connect(i.trials, i.frames)
 rows = database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle, "conditions": list(p.conditions)})
 summary = analysis.emg_summary(rows, within)
 reference = pl.read_csv(i.reference).to_dicts()
-write_frame_atomic(pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}), o.data)
+write_dataframe(o.data, pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}))
 figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), o.png, o.pdf)

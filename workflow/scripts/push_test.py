@@ -4,20 +4,20 @@ import polars as pl
 
 from hbc import analysis, database, figures
 from hbc.profile import load_profile_file
-from hbc.records import file_metadata, write_frame_atomic
+from hbc.records import file_metadata, write_dataframe
+from hbc.workflow_script import job_of
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+snakemake = job_of(globals())
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params
 names = {"without": p.without, "with_exo": p.with_exo}
 con = database.connect(i.trials, i.frames)
 outcomes = database.run_sql_file(con, i.outcomes_sql, names).to_dicts()
-success = [
-    {"condition": r["condition"], "trials": r["trials"], "stood": r["stood"], **analysis.wilson(r["stood"], r["trials"])}
-    for r in sorted(outcomes, key=lambda r: r["condition"] != p.without)
-]
-write_frame_atomic(pl.DataFrame(success), o.success)
+success = analysis.success_rates(outcomes, p.without)
+write_dataframe(o.success, pl.DataFrame(success))
 pairs = database.run_sql_file(con, i.pairs_sql, names).to_dicts()
 paired = analysis.paired_outcomes(pairs)
-write_frame_atomic(pl.DataFrame([paired]), o.paired)
+write_dataframe(o.paired, pl.DataFrame([paired]))
 figures.save(figures.push_success(success, pairs, paired), o.success_png, o.success_pdf)
 
 profile = load_profile_file(p.model)
@@ -27,5 +27,5 @@ cols, within = analysis.muscle_selection(
 )
 rows = database.run_sql_file(con, i.muscles_sql, {**names, "columns": cols, "settle": p.settle})
 table = analysis.per_trial_muscle_means(rows, within, "activation")
-write_frame_atomic(pl.DataFrame(table, schema_overrides={"mean": pl.Float64}), o.glutei)
+write_dataframe(o.glutei, pl.DataFrame(table, schema_overrides={"mean": pl.Float64}))
 figures.save(figures.muscle_activation_bars(table, [p.without, p.with_exo], glutei), o.glutei_png, o.glutei_pdf)

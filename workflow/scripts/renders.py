@@ -2,21 +2,24 @@
 muscle on the body, the hip exoskeleton on the body (rule renders)."""
 
 import os
+import sys
+from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
 
 from hbc.database import connect
 from hbc.model import build
 from hbc.render import load_trial_from, render, view_of
+from hbc.workflow_script import job_of
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+snakemake = job_of(globals())
+i, o, p = snakemake.input, snakemake.output, snakemake.params
 con = connect(i.trials, i.frames)
-with open(snakemake.log[0], "w") as log:  # noqa: F821
-    for name, pick in p.picks.items():
-        trial = load_trial_from(con, pick["sql"], pick["params"])
-        model, profile, _ = build(trial.row["model"], p.model_path)
-        changed = pick.get("muscles") and trial.changes.get("muscle_force_scale")
-        view = view_of(trial, "all" if changed else "none")
-        at = trial.row.get(pick["at"]) if pick.get("at") else None
-        render(trial, model, profile, o[name], view, at=at, log=log)
-        log.write(f"{name}: {trial.row['trial_id']} at {at if at is not None else 'the end'} -> {o[name]}\n")
+for name, pick in p.picks.items():
+    trial = load_trial_from(con, Path(pick["sql"]).read_text(), pick["params"])
+    model, profile, _ = build(trial.row["model"], p.model_path)
+    changed = pick.get("muscles") and trial.changes.get("muscle_force_scale")
+    view = view_of(trial, "all" if changed else "none")
+    at = trial.row.get(pick["at"]) if pick.get("at") else None
+    render(trial, model, profile, o[name], view, at=at, log=sys.stderr)
+    print(f"{name}: {trial.row['trial_id']} at {at if at is not None else 'the end'} -> {o[name]}", file=sys.stderr)

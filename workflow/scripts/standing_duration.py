@@ -3,9 +3,12 @@
 import polars as pl
 
 from hbc import figures
-from hbc.records import write_frame_atomic
+from hbc.records import write_dataframe
+from hbc.workflow_script import job_of
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+snakemake = job_of(globals())
+
+i, o, p = snakemake.input, snakemake.output, snakemake.params
 rows = pl.concat([pl.read_parquet(f).select("condition", "seed", "outcome", "standing_time") for f in i.trials])
 rows = rows.rename({"condition": "controller"})
 table = (rows.group_by("controller").agg(trials=pl.len(), mean_s=pl.col("standing_time").mean(),
@@ -15,5 +18,5 @@ table = (rows.group_by("controller").agg(trials=pl.len(), mean_s=pl.col("standin
          .with_columns(pl.col("mean_s", "median_s", "min_s", "max_s").round(3), limit_s=pl.lit(p.duration)))
 order = {c: k for k, c in enumerate(p.controllers)}
 table = table.sort(pl.col("controller").replace_strict(order, return_dtype=pl.Int64))
-write_frame_atomic(table, o.table)
+write_dataframe(o.table, table)
 figures.save(figures.standing_durations(rows.to_dicts(), list(p.controllers), p.duration), o.png, o.pdf)

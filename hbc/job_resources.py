@@ -84,3 +84,24 @@ def analysis_memory_mb(study_sim_seconds: float) -> int:
 
 def analysis_runtime_minutes(study_sim_seconds: float) -> int:
     return 1 + math.ceil(SAFETY * ANALYSIS_CPU_S_PER_SIM_S * study_sim_seconds / 60)
+
+
+# measured: 809 MB for the default study's three pictures (a model and a GL context each)
+def render_memory_mb(model_name: str, study_sim_seconds: float, trial_sim_seconds: float) -> int:
+    return analysis_memory_mb(study_sim_seconds) + memory_mb(model_name, trial_sim_seconds)
+
+
+# measured: 25-50 ms per SAC step on MyoFullBody (416 muscles), training on one core
+SAC_S_PER_STEP = 0.05
+TORCH_MEM_MB = 1000  # the replay buffer and torch
+
+
+def sac_runtime_minutes(timesteps: int) -> int:
+    return STARTUP_MIN + math.ceil(SAC_S_PER_STEP * timesteps * SAFETY / 60)
+
+
+def sac_memory_mb(model_name: str) -> int:
+    return memory_mb(model_name, 0.0) + TORCH_MEM_MB
+
+
+BASELINE_MINUTES = STARTUP_MIN + 5  # the baselines other than HBC fall within seconds and plan nothing

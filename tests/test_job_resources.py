@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from hbc import resources
+from hbc import job_resources as resources
 from hbc.config import effective_config
 
 

@@ -1,5 +1,5 @@
 # Snakemake profile for a SLURM cluster (snakemake-executor-plugin-slurm):
-#   snakemake --workflow-profile profiles/slurm --config study=config/paper.yaml \
+#   snakemake --workflow-profile cluster/slurm --config study=config/paper.yaml \
 #             model_path=/path/to/ms-human-700/mj_fullbody_simple.xml
 # Each trial shard is one SLURM job; its cores, memory and minutes come from the rules
 # (hbc/resources.py scales them from measured figures, and a retry asks for more). The short

@@ -1,0 +1,192 @@
+"""What the workflow's jobs get from a study config: their files, seeds, settings and params,
+and their cluster requests. The rules (workflow/rules/*.smk) only wire these together.
+
+Mappings reach rules as sorted JSON: Snakemake compares params as text, so reordered keys in
+a config file rerun nothing, and a changed value reruns exactly the jobs that read it.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from . import job_resources as resources
+from .config import HbcConfig, effective_config, merged
+from .database import REBUILD
+from .records import check_footers
+from .rl import SacSettings
+from .study import check_study, quiet_conditions, reference_condition, shard_plan, trial_seed
+
+
+def _json(value) -> str:
+    return json.dumps(value, sort_keys=True)
+
+
+class StudyPlan:
+    def __init__(self, config: dict, config_files=(), sql_dir: str | Path = "workflow/sql"):
+        """Checks everything about the config that would fail only once its jobs run, and
+        names any shard whose Parquet footer is damaged (HbcError, one line)."""
+        self.config = config
+        self.profile = check_study(config, config_files)  # the model's raw profile
+        self.model_name = self.profile.get("name", config["model"])
+        self.shards = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
+        self.conditions = list(config["conditions"])
+        self.analysis = config["analysis"]
+        self.quiet = quiet_conditions(config)  # quiet-standing statistics leave pushed conditions out
+        self.reference = reference_condition(config)  # the condition others are drawn against
+        self.exo = config.get("exoskeleton")  # the hip exoskeleton, its tuning and push test
+        self.baselines = config.get("baselines") or {}
+        self.sac = SacSettings.from_spec(self.baselines.get("sac"))
+        self.baseline_seeds = [trial_seed(config["base_seed"], "baseline", i)
+                               for i in range(self.baselines.get("trials", 0))]
+        # quiet conditions with weakened muscles, compared with the reference in the claims
+        self.injured = [c for c in self.quiet
+                        if c != self.reference and config["conditions"][c].get("muscle_force_scale")]
+        self.sql_dir = Path(sql_dir)
+        self.render_picks = self._render_picks()
+        check_footers(self.shard_files("trials") + self.shard_files("frames"), REBUILD)
+
+    # --- trials -------------------------------------------------------------------------
+    def shard_files(self, kind: str, conditions=None) -> list[str]:
+        return [f"results/{kind}/condition={c}/shard-{k}.parquet"
+                for c, k in self.shards if conditions is None or c in conditions]
+
+    def study_records(self, wildcards=None) -> dict:
+        return {"trials": self.shard_files("trials"), "frames": self.shard_files("frames")}
+
+    def shard_seeds(self, wildcards) -> list[int]:
+        return self.shards[(wildcards.condition, int(wildcards.shard))]["seeds"]
+
+    def condition_settings(self, condition: str | None) -> dict:
+        """The study's settings, then the condition's own (the model profile's apply first)."""
+        own = self.config["conditions"][condition].get("settings") if condition else None
+        return merged(self.config.get("settings"), own)
+
+    def shard_settings(self, wildcards) -> str:
+        return _json(self.condition_settings(wildcards.condition))
+
+    def condition_changes(self, wildcards) -> str:
+        """What the condition changes in the model and the trial (muscles, pushes, exoskeleton)."""
+        spec = self.config["conditions"][wildcards.condition]
+        return _json({k: spec[k] for k in ("muscle_force_scale", "push", "exo") if k in spec})
+
+    def exo_gains_input(self, wildcards) -> dict:
+        """The tuned gains, for a condition whose exoskeleton is `optimised`."""
+        optimised = self.config["conditions"][wildcards.condition].get("exo") == "optimised"
+        return {"gains": "results/exo/best_gains.json"} if optimised else {}
+
+    def settings(self) -> str:
+        return _json(self.config.get("settings", {}))
+
+    def sac_params(self) -> str:
+        return _json(self.baselines.get("sac", {}))
+
+    # --- exoskeleton ----------------------------------------------------------------------
+    def exo_tuning_params(self, wildcards=None) -> str:
+        t = self.exo["tuning"]
+        return _json({
+            "device": self.exo.get("device", {}), "bounds": self.exo["bounds"],
+            "iterations": t["iterations"], "initial": t["initial"], "seed": t.get("seed", 0),
+            "seeds": [trial_seed(self.config["base_seed"], "exo_tuning", i) for i in range(t["trials"])],
+            "duration": t["duration"], "push": t.get("push"), "reference": t.get("reference"),
+        })
+
+    def push_test_files(self, kind: str) -> list[str]:
+        pt = self.exo["push_test"]
+        return self.shard_files(kind, [pt["without"], pt["with"]])
+
+    def push_test_conditions(self) -> list[str]:
+        return [self.exo["push_test"]["without"], self.exo["push_test"]["with"]] if self.exo else []
+
+    # --- baselines and claims ------------------------------------------------------------
+    def baseline_policy_input(self, wildcards) -> dict:
+        return {"policy": "results/baselines/sac_policy.zip"} if wildcards.controller == "sac" else {}
+
+    def baseline_files(self) -> list[str]:
+        return [f"results/baselines/{c}.parquet" for c in self.baselines.get("controllers", [])]
+
+    def claims_inputs(self, wildcards=None) -> dict:
+        inputs = self.study_records()
+        if self.baselines:
+            inputs["baselines"] = self.baseline_files()
+        if self.exo:
+            inputs["glutei"] = "results/figures/push_glutei.csv"
+        return inputs
+
+    # --- renders --------------------------------------------------------------------------
+    def _render_picks(self) -> dict:
+        """Which trial each rendered picture shows (a query over the `trials` view, in
+        workflow/sql/), its parameters, and the time shown (a column of the trial, or the end)."""
+        conditions = self.config["conditions"]
+        picks = {"fall": {"sql": "render_fall.sql", "params": {"ref": self.reference}, "at": "contact_time"}}
+        changed = [c for c, s in conditions.items() if s.get("muscle_force_scale")]
+        if changed:
+            picks["injured"] = {"sql": "render_condition.sql", "params": {"c": changed[0]}, "muscles": True,
+                                "at": None}
+        assisted = [c for c, s in conditions.items() if s.get("exo")]
+        if assisted:
+            picks["exo"] = {"sql": "render_condition.sql", "params": {"c": assisted[0]}, "at": None}
+        for pick in picks.values():
+            pick["sql"] = str(self.sql_dir / pick["sql"])
+        return picks
+
+    def render_outputs(self) -> dict:
+        return {name: f"results/figures/render_{name}.png" for name in self.render_picks}
+
+    def render_sql(self) -> list[str]:
+        return sorted({p["sql"] for p in self.render_picks.values()})
+
+    # --- cluster requests (hbc/job_resources.py); a retried job asks for more each attempt --
+    def planner_config(self, condition: str | None = None) -> HbcConfig:
+        return effective_config(self.profile.get("settings"), self.condition_settings(condition))
+
+    def study_sim_seconds(self) -> float:
+        """Every analysis rule reads the whole study's frames."""
+        return self.config["duration"] * sum(len(s["seeds"]) for s in self.shards.values())
+
+    def shard_runtime(self, wildcards, attempt) -> int:
+        sim = len(self.shard_seeds(wildcards)) * self.config["duration"]
+        return attempt * resources.runtime_minutes(self.model_name, self.planner_config(wildcards.condition), sim,
+                                                   self.config.get("threads_per_trial", 1))
+
+    def shard_mem_mb(self, wildcards, attempt) -> int:
+        sim = len(self.shard_seeds(wildcards)) * self.config["duration"]
+        return attempt * resources.memory_mb(self.model_name, sim)
+
+    def tuning_parallel(self) -> int:
+        return min(self.exo["tuning"]["workers"], self.exo["tuning"]["trials"])
+
+    def tuning_runtime(self, wildcards, attempt) -> int:
+        t = self.exo["tuning"]
+        sim = t["iterations"] * t["trials"] * t["duration"] / self.tuning_parallel()
+        return attempt * resources.runtime_minutes(self.model_name, self.planner_config(), sim)
+
+    def tuning_mem_mb(self, wildcards, attempt) -> int:
+        held = self.exo["tuning"]["duration"] * self.tuning_parallel()
+        return attempt * resources.memory_mb(self.model_name, held, processes=1 + self.tuning_parallel())
+
+    def analysis_mem_mb(self, wildcards, attempt) -> int:
+        return attempt * resources.analysis_memory_mb(self.study_sim_seconds())
+
+    def analysis_runtime(self, wildcards, attempt) -> int:
+        return attempt * resources.analysis_runtime_minutes(self.study_sim_seconds())
+
+    def render_mem_mb(self, wildcards, attempt) -> int:
+        return attempt * resources.render_memory_mb(self.model_name, self.study_sim_seconds(), self.config["duration"])
+
+    def sac_runtime(self, wildcards, attempt) -> int:
+        return attempt * resources.sac_runtime_minutes(self.sac.timesteps)
+
+    def sac_mem_mb(self, wildcards, attempt) -> int:
+        return attempt * resources.sac_memory_mb(self.model_name)
+
+    def baseline_runtime(self, wildcards, attempt) -> int:
+        if wildcards.controller != "hbc":
+            return attempt * resources.BASELINE_MINUTES
+        sim = self.baselines["duration"] * self.baselines["trials"]
+        return attempt * resources.runtime_minutes(self.model_name, self.planner_config(), sim)
+
+    def baseline_mem_mb(self, wildcards, attempt) -> int:
+        mb = resources.memory_mb(self.model_name, self.baselines["duration"])
+        return attempt * (mb + (resources.TORCH_MEM_MB if wildcards.controller == "sac" else 0))
+
