@@ -15,15 +15,25 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 
-def one(model, model_path, seed, duration, overrides):
+def one(model, model_path, seed, duration, overrides, condition):
+    import json
+    import time
+
     from hbc.config import apply_overrides
     from hbc.runner import run_seeds
     from hbc.trial_setup import prepare
 
-    setup = prepare(model, values=apply_overrides({"planner": {"threads": 1}}, overrides), model_path=model_path)
+    from hbc.study import condition_from_spec
+
+    setup = prepare(model, condition_from_spec("condition", json.loads(condition)) if condition else None,
+                    apply_overrides({"planner": {"threads": 1}}, overrides), model_path)
+    cpu = time.process_time()
     row = run_seeds(setup, [seed], duration)[0]
-    return {k: row[k] for k in ("model", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
-                                "contact_body_part", "wall_time", "config_hash")}
+    cpu = time.process_time() - cpu
+    out = {k: row[k] for k in ("model", "condition", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
+                               "contact_body_part", "wall_time", "plans", "sim_steps", "config_hash")}
+    return {**out, "cpu_s": cpu, "sim_s_per_cpu_s": row["sim_steps"] * setup.model.opt.timestep / cpu,
+            "settings": " ".join(overrides)}
 
 
 def main():
@@ -36,6 +46,8 @@ def main():
     ap.add_argument("--duration", type=float, default=5.0)
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--condition", help='a condition as the study config writes it, in JSON, e.g. '
+                    '\'{"push": {"times": [1.0], "force": 90, "duration": 0.2}}\' (default: healthy)')
     ap.add_argument("--out", default="results/standing_rate.csv")
     a = ap.parse_args()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
@@ -43,7 +55,7 @@ def main():
     a.trials = len(seeds)
     rows, start = [], time.time()
     with ProcessPoolExecutor(a.jobs) as ex, open(a.out, "a", newline="") as fh:
-        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set) for s in seeds]
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition) for s in seeds]
         writer = None
         for f in as_completed(futs):
             row = f.result()
@@ -55,7 +67,7 @@ def main():
             writer.writerow(row)
             fh.flush()
             print(f"[{len(rows)}/{a.trials}, {time.time() - start:.0f} s] seed {row['seed']}: {row['outcome']} "
-                  f"standing {row['standing_time']:.2f} s (wall {row['wall_time']:.0f} s)", flush=True)
+                  f"standing {row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)", flush=True)
     stood = sum(r["outcome"] == "stood" for r in rows)
     print(f"{a.model}: {stood}/{len(rows)} stood {a.duration:g} s ({100 * stood / len(rows):.0f} %)")
     return 0

@@ -25,6 +25,9 @@ class ControllerConfig:
     knows_injury: bool = True
 
 
+REPLAN = ("every_execution", "on_deviation")
+
+
 @dataclass(frozen=True)
 class PlannerConfig:
     particles: int = 12  # n
@@ -39,6 +42,14 @@ class PlannerConfig:
     warm_start: bool = True
     include_mean: bool = True  # particle 0 rolls out the current mean
     threads: int = 0  # rollout threads; 0 = all CPUs
+    # when to plan again: "every_execution" (the paper: every t_e), or "on_deviation": every
+    # t_e, compare the measured CoM with the plan's predicted CoM path (the softmax-weighted
+    # path of its top-k rollouts) and plan only when its position or horizontal velocity is
+    # off by more than the tolerances, or the plan is replan_max_interval old
+    replan: str = "every_execution"
+    replan_tolerance: float = 0.015  # m
+    replan_velocity_tolerance: float = 0.1  # m/s
+    replan_max_interval: float = 0.3  # s
 
 
 @dataclass(frozen=True)
@@ -82,6 +93,12 @@ class HbcConfig:
             (p.sigma_scale > 0, "planner.sigma_scale", "must be > 0", p.sigma_scale),
             (0 <= p.sigma_min <= 1, "planner.sigma_min", "must be in [0, 1]", p.sigma_min),
             (p.threads >= 0, "planner.threads", "must be >= 0", p.threads),
+            (p.replan in REPLAN, "planner.replan", f"must be one of {', '.join(REPLAN)}", p.replan),
+            (p.replan_tolerance > 0, "planner.replan_tolerance", "must be > 0", p.replan_tolerance),
+            (p.replan_velocity_tolerance > 0, "planner.replan_velocity_tolerance", "must be > 0",
+             p.replan_velocity_tolerance),
+            (p.execution <= p.replan_max_interval <= p.horizon, "planner.replan_max_interval",
+             f"must be in [execution={p.execution}, horizon={p.horizon}]", p.replan_max_interval),
             (c.kp >= 0, "controller.kp", "must be >= 0", c.kp),
             (c.kd >= 0, "controller.kd", "must be >= 0", c.kd),
             (self.frame_rate > 0, "frame_rate", "must be > 0", self.frame_rate),

@@ -29,6 +29,7 @@ class Controller:
     """The interface: reset per trial, then one control step per physics step."""
 
     plan_cost = math.nan  # the last plan's best cost (planners only), recorded with every frame
+    plans = 0  # plans made in the trial (planners only)
 
     def reset(self, data: mujoco.MjData, rng: np.random.Generator) -> None:
         pass
@@ -116,6 +117,10 @@ class HBC(MuscleLengthTracking):
         self.lower, self.upper = lo, hi
         self.exec_steps = max(1, int(round(config.planner.execution / model.opt.timestep)))
         self.state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
+        self.on_deviation = config.planner.replan == "on_deviation"
+        r = self.rollouts
+        self.trace = np.empty((r.steps, config.planner.particles, 3)) if self.on_deviation else None
+        self.trace_age = np.arange(r.steps + 1) * r.model.opt.timestep  # ages of the predicted CoM path
 
     def reset(self, data, rng):
         super().reset(data, rng)
@@ -125,6 +130,9 @@ class HBC(MuscleLengthTracking):
         self.exo_target = None
         self.plan_cost = math.nan
         self.steps = 0
+        self.plans = 0
+        self.planned_at = -math.inf
+        self.predicted = None  # (steps + 1, 3) the plan's CoM path, from the state it planned from
 
     def exo_targets(self, z: np.ndarray):
         """Per sample: the exoskeleton's hip-flexion targets (n, 2) and pelvis-tilt target (n,)."""
@@ -139,7 +147,8 @@ class HBC(MuscleLengthTracking):
         data.xfrc_applied[:] = applied
 
         def score(z):
-            return self.rollouts.costs(self.state, self.lengths_at(z[:, :self.nz]), exo_targets=self.exo_targets(z))
+            return self.rollouts.costs(self.state, self.lengths_at(z[:, :self.nz]), exo_targets=self.exo_targets(z),
+                                       com_trace=self.trace)
 
         warm = self.config.planner.warm_start
         result = self.planner.optimise(score, self.mean, self.sigma if warm else None)
@@ -148,9 +157,30 @@ class HBC(MuscleLengthTracking):
         self.plan_cost = result.best_cost
         self.target_length = self.lengths_at(result.mean[None, :self.nz])[0]
         self.exo_target = self.exo_targets(result.mean[None])
+        self.plans += 1
+        self.planned_at = data.time
+        if self.on_deviation:
+            self.predicted = np.vstack([data.subtree_com[0], np.einsum("n,snk->sk", result.weights, self.trace)])
+
+    def due(self, data) -> bool:
+        """Whether to plan now, at a multiple of t_e: always, or (on_deviation) when the CoM is
+        off the plan's prediction, or the plan is at its longest interval."""
+        if not self.on_deviation or self.predicted is None:
+            return True
+        age = data.time - self.planned_at
+        if age >= self.config.planner.replan_max_interval - 1e-9:
+            return True
+        p, ages, path = self.config.planner, self.trace_age, self.predicted
+        dt = ages[1]
+        position = np.array([np.interp(age, ages, path[:, k]) for k in range(3)])
+        velocity = np.array([np.interp(age + dt, ages, path[:, k]) - np.interp(age - dt, ages, path[:, k])
+                             for k in range(2)]) / (2 * dt)
+        mujoco.mj_subtreeVel(self.model, data)
+        return bool(np.linalg.norm(data.subtree_com[0] - position) > p.replan_tolerance
+                    or np.linalg.norm(data.subtree_linvel[0, :2] - velocity) > p.replan_velocity_tolerance)
 
     def step(self, data):
-        if self.steps % self.exec_steps == 0:
+        if self.steps % self.exec_steps == 0 and self.due(data):
             self.plan(data)
         self.steps += 1
         self.track(data)

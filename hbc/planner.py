@@ -15,6 +15,7 @@ class Plan:
     mean: np.ndarray
     sigma: np.ndarray
     best_cost: float
+    weights: np.ndarray  # (n,) softmax weights of the last iteration's samples (0 outside the top-k)
 
 
 class MPPI:
@@ -46,7 +47,9 @@ class MPPI:
         w /= w.sum()
         mean = w @ z[top]
         sigma = np.sqrt(w @ (z[top] - mean) ** 2)
-        return mean, sigma, top[0]
+        weights = np.zeros(len(z))
+        weights[top] = w
+        return mean, sigma, top[0], weights
 
     def optimise(self, cost_fn: Callable[[np.ndarray], np.ndarray], mean: np.ndarray,
                  sigma: np.ndarray | None = None) -> Plan:
@@ -54,13 +57,14 @@ class MPPI:
         sigma = self.sigma0.copy() if sigma is None else np.asarray(sigma, float)
         floor = self.config.sigma_min * self.sigma0
         best_cost = np.inf
+        weights = np.zeros(self.config.particles)
         for _ in range(self.config.iterations):
             z = self.sample(mean, sigma)
             costs = np.asarray(cost_fn(z), float)
             upd = self.update(z, costs)
             if upd is None:
                 break
-            mean, sigma, i = upd
+            mean, sigma, i, weights = upd
             sigma = np.maximum(sigma, floor)
             best_cost = min(best_cost, float(costs[i]))
-        return Plan(mean=mean, sigma=sigma, best_cost=best_cost)
+        return Plan(mean=mean, sigma=sigma, best_cost=best_cost, weights=weights)

@@ -38,7 +38,7 @@ TRIAL_SCHEMA = pa.schema([
     ("fall_direction_deg", pa.float64()), ("fall_direction", pa.string()),
     ("foot_slide", pa.float64()), ("stance_spread_change", pa.float64()),
     ("weakened_saturation", pa.float64()),
-    ("wall_time", pa.float64()), ("sim_steps", pa.int64()),
+    ("wall_time", pa.float64()), ("sim_steps", pa.int64()), ("plans", pa.int64()),
     ("particles", pa.int64()), ("iterations", pa.int64()), ("horizon", pa.float64()),
     ("execution", pa.float64()), ("rollout_timestep", pa.float64()),
     ("config", pa.string()), ("config_hash", pa.string()), ("versions", pa.string()),

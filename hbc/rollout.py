@@ -57,10 +57,13 @@ class Rollouts:
             self.batch.step(stage=VEL)
 
     def costs(self, state: np.ndarray, target_length: np.ndarray, applied_controls: list | None = None,
-              exo_targets: tuple | None = None) -> np.ndarray:
+              exo_targets: tuple | None = None, com_trace: np.ndarray | None = None,
+              cost_trace: np.ndarray | None = None) -> np.ndarray:
         """Mean cost per step over the horizon for each particle's muscle-length target
         (`applied_controls`, if given, receives the controls of every step). exo_targets: per
-        particle (hip-flexion targets (n, 2), pelvis-tilt target (n,)) of the exoskeleton."""
+        particle (hip-flexion targets (n, 2), pelvis-tilt target (n,)) of the exoskeleton.
+        com_trace: (steps, n, 3) and cost_trace: (steps, n), if given, receive every particle's
+        CoM and cost after every step."""
         b = self.batch
         b.state[:] = state
         b.forward(stage=VEL)
@@ -69,7 +72,7 @@ class Rollouts:
         dead = np.zeros(n, bool)
         com_prev = self.com[:, 0, :2].copy()
         dt = self.model.opt.timestep
-        for _ in range(self.steps):
+        for k in range(self.steps):
             u = self.controller.control(target_length, self.length[:, self.ids],
                                         self.velocity[:, self.ids], self.act[:, self.act_adr])
             self.ctrl[:, self.ids] = u
@@ -84,10 +87,15 @@ class Rollouts:
             except mujoco.batch.SimulationError as e:
                 dead[e.ids] = True
             com_xy = self.com[:, 0, :2]
+            if com_trace is not None:
+                com_trace[k] = self.com[:, 0]
             s = state_from_arrays(self.profile, self.xpos, self.xmat, self.com, self.qpos,
                                   (com_xy - com_prev) / dt)
             com_prev = com_xy.copy()
-            total += self.cost(s)
+            step_cost = self.cost(s)
+            if cost_trace is not None:
+                cost_trace[k] = step_cost
+            total += step_cost
         bad = self.batch.warning[:, _BAD_WARNINGS, 0].sum(axis=1)
         dead |= bad > self._bad_before
         self._bad_before = bad.copy()

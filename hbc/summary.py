@@ -80,7 +80,7 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
         "perturbation": "pushed" if condition.push else "quiet",
         "seed": seed, "duration": duration, **fall_measures(result, profile),
         "weakened_saturation": result.weakened_saturation,
-        "wall_time": result.wall_time, "sim_steps": result.steps,
+        "wall_time": result.wall_time, "sim_steps": result.steps, "plans": result.plans,
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,
         "execution": p.execution, "rollout_timestep": p.rollout_timestep,
         "config": json.dumps(config.to_dict(), sort_keys=True), "config_hash": config.digest(),

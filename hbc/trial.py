@@ -57,6 +57,7 @@ class TrialResult:
     body_weight: float  # N
     # share of controlled steps on which a weakened muscle was asked for activation >= 1
     weakened_saturation: float | None
+    plans: int  # plans the controller made
 
 
 def seeded_start(model, profile: Profile, rng: np.random.Generator, kin: PostureKinematics) -> mujoco.MjData:
@@ -210,4 +211,5 @@ def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: fl
         progress(data.time, controller.plan_cost, final=True)
     return TrialResult(frames=frames, diverged=diverged, wall_time=time.perf_counter() - start_wall,
                        steps=step + 1, touches=touches, weakened_saturation=controller.weakened_saturation(),
+                       plans=controller.plans,
                        body_weight=mujoco.mj_getTotalmass(model) * float(np.linalg.norm(model.opt.gravity)))
