@@ -9,7 +9,7 @@ import time
 import mujoco
 import numpy as np
 
-from .rollout import Rollouts
+from . import controllers
 from .runner import run_seed
 from .trial import seeded_start
 from .trial_setup import prepare
@@ -23,13 +23,14 @@ def _cpu() -> float:
 def measure(model_name: str, values: dict | None = None, model_path=None, profile_path=None,
             duration: float = 5.0, seed: int = 0, repeats: int = 3) -> dict:
     setup = prepare(model_name, None, values, model_path, profile_path)
-    model, profile, config, kin = setup.model, setup.profile, setup.config, setup.kinematics
+    model, profile, kin = setup.model, setup.profile, setup.kinematics
     data = seeded_start(model, profile, np.random.default_rng(seed), kin)
-    ro = Rollouts(model, profile, config, setup.cost)
-    state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
-    mujoco.mj_getState(model, data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+    hbc = controllers.make("hbc", setup)
+    ro, rm = hbc.rollouts, hbc.rollout_model
+    state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    rm.state(model, data, state)
     z = np.repeat(profile.q_ref[profile.planned_qpos][None], ro.batch.nsim, axis=0)
-    target = kin.actuator_lengths(kin.target_qpos(z))[:, ro.ids]
+    target = hbc.lengths_at(z)[:, rm.muscles]
     n, steps = ro.batch.nsim, ro.steps
     controls: list = []
     ro.costs(state, target, applied_controls=controls)  # the controls the reference replays: the same physics
@@ -40,7 +41,7 @@ def measure(model_name: str, values: dict | None = None, model_path=None, profil
     raw_rate = n * steps / min(raw)
     full_rate = n * steps / min(full)
     cpu0, wall0 = _cpu(), time.perf_counter()
-    result = run_seed(setup, seed, duration)
+    result = run_seed(setup, seed, duration, hbc)
     cpu, wall = _cpu() - cpu0, time.perf_counter() - wall0
     sim = result.steps * model.opt.timestep
     threads = ro.batch.nthread

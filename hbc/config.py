@@ -50,6 +50,9 @@ class PlannerConfig:
     replan_tolerance: float = 0.015  # m
     replan_velocity_tolerance: float = 0.1  # m/s
     replan_max_interval: float = 0.3  # s
+    # "welded": the rollouts step the model with its arms and hands fixed at the natural
+    # posture (hbc/rollout_model.py); "moving": the trial's model as it is
+    rollout_arms: str = "moving"
 
 
 @dataclass(frozen=True)
@@ -66,13 +69,21 @@ class HbcConfig:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     cost: CostWeights = field(default_factory=CostWeights)
-    frame_rate: float = 500.0  # Hz of recorded frames
+    frame_rate: float = 500.0  # Hz of the frames a trial records (its events are found on them)
+    # Hz of the frames written to the frames files: every k-th recorded frame, k = frame_rate /
+    # stored_frame_rate (and the last); 500 keeps them all
+    stored_frame_rate: float = 500.0
     # end a trial this many seconds after a body part other than the feet first touches
     # the ground (the contact event lies within 0.5 s of it); negative: run to the end
     stop_after_fall: float = 1.0
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
+
+    @property
+    def stored_every(self) -> int:
+        """Every how many recorded frames one is written."""
+        return max(1, int(round(self.frame_rate / self.stored_frame_rate)))
 
     def digest(self) -> str:
         """A hash of the settings that shape results: the rollout thread count does not."""
@@ -94,14 +105,19 @@ class HbcConfig:
             (0 <= p.sigma_min <= 1, "planner.sigma_min", "must be in [0, 1]", p.sigma_min),
             (p.threads >= 0, "planner.threads", "must be >= 0", p.threads),
             (p.replan in REPLAN, "planner.replan", f"must be one of {', '.join(REPLAN)}", p.replan),
+            (p.rollout_arms in ("moving", "welded"), "planner.rollout_arms", "must be moving or welded",
+             p.rollout_arms),
             (p.replan_tolerance > 0, "planner.replan_tolerance", "must be > 0", p.replan_tolerance),
             (p.replan_velocity_tolerance > 0, "planner.replan_velocity_tolerance", "must be > 0",
              p.replan_velocity_tolerance),
-            (p.execution <= p.replan_max_interval <= p.horizon, "planner.replan_max_interval",
+            (p.replan != "on_deviation" or p.execution <= p.replan_max_interval <= p.horizon,
+             "planner.replan_max_interval",
              f"must be in [execution={p.execution}, horizon={p.horizon}]", p.replan_max_interval),
             (c.kp >= 0, "controller.kp", "must be >= 0", c.kp),
             (c.kd >= 0, "controller.kd", "must be >= 0", c.kd),
             (self.frame_rate > 0, "frame_rate", "must be > 0", self.frame_rate),
+            (0 < self.stored_frame_rate <= self.frame_rate, "stored_frame_rate",
+             f"must be in (0, frame_rate={self.frame_rate}]", self.stored_frame_rate),
         ]
         for w in dataclasses.fields(CostWeights):
             v = getattr(self.cost, w.name)
@@ -188,11 +204,11 @@ def config_from_dict(values: dict[str, Any] | None) -> HbcConfig:
     kwargs = {}
     for name, cls in _SECTIONS.items():
         kwargs[name] = _build(cls, values.pop(name, {}) or {}, f"{name}.")
-    for key in ("frame_rate", "stop_after_fall"):
+    for key in ("frame_rate", "stored_frame_rate", "stop_after_fall"):
         if key in values:
             kwargs[key] = _number(key, values.pop(key))
     if values:
-        known = [*_SECTIONS, "frame_rate", "stop_after_fall"]
+        known = [*_SECTIONS, "frame_rate", "stored_frame_rate", "stop_after_fall"]
         raise ConfigError(f"unknown config key {sorted(values)[0]} (known: {', '.join(known)})")
     return HbcConfig(**kwargs).validate()
 

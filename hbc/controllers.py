@@ -22,7 +22,9 @@ from .errors import ConfigError
 from .exo import ExoPolicy
 from .mj import muscle_actuators
 from .planner import MPPI
+from .cost import BalanceCost
 from .rollout import Rollouts
+from .rollout_model import rollout_model
 
 
 class Controller:
@@ -105,7 +107,11 @@ class HBC(MuscleLengthTracking):
         model, profile, config, exo = setup.model, setup.profile, setup.config, setup.condition.exo
         self.model, self.profile, self.config = model, profile, config
         self.exo = ExoPolicy(model, profile, exo) if exo else None
-        self.rollouts = Rollouts(model, profile, config, setup.cost, self.exo, setup.believed)
+        p = config.planner
+        rm = self.rollout_model = rollout_model(model, profile, p.rollout_timestep, p.rollout_arms, exo, *setup.source)
+        cost = BalanceCost(rm.profile, config.cost, setup.cost.standing_height) if rm.reduced else setup.cost
+        rollout_exo = ExoPolicy(rm.model, rm.profile, exo) if exo and rm.reduced else self.exo
+        self.rollouts = Rollouts(rm.model, rm.profile, config, cost, rollout_exo, rm.believed(setup.believed))
         self.nz = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton
         lo, hi = profile.planned_range.T
         self.sigma0 = profile.planned_sigma
@@ -116,7 +122,7 @@ class HBC(MuscleLengthTracking):
             self.start_mean = np.append(self.start_mean, 0.0)
         self.lower, self.upper = lo, hi
         self.exec_steps = max(1, int(round(config.planner.execution / model.opt.timestep)))
-        self.state = np.empty(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_INTEGRATION))
+        self.state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
         self.on_deviation = config.planner.replan == "on_deviation"
         r = self.rollouts
         self.trace = np.empty((r.steps, config.planner.particles, 3)) if self.on_deviation else None
@@ -143,12 +149,13 @@ class HBC(MuscleLengthTracking):
         model = self.model
         applied = data.xfrc_applied.copy()
         data.xfrc_applied[:] = 0
-        mujoco.mj_getState(model, data, self.state, mujoco.mjtState.mjSTATE_INTEGRATION)
+        self.rollout_model.state(model, data, self.state)
         data.xfrc_applied[:] = applied
+        columns = self.rollout_model.muscles  # the rollouts' muscles among the driven ones
 
         def score(z):
-            return self.rollouts.costs(self.state, self.lengths_at(z[:, :self.nz]), exo_targets=self.exo_targets(z),
-                                       com_trace=self.trace)
+            return self.rollouts.costs(self.state, self.lengths_at(z[:, :self.nz])[:, columns],
+                                       exo_targets=self.exo_targets(z), com_trace=self.trace)
 
         warm = self.config.planner.warm_start
         result = self.planner.optimise(score, self.mean, self.sigma if warm else None)

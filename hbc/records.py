@@ -50,11 +50,26 @@ FRAME_SCHEMA = pa.schema([
     ("com_vx", pa.float64()), ("com_vy", pa.float64()),
     ("support_cx", pa.float64()), ("support_cy", pa.float64()), ("com_inside", pa.bool_()),
     ("support_points", pa.list_(pa.float32())), ("points_in_contact", pa.list_(pa.bool_())),
-    ("qpos", pa.list_(pa.float64())), ("qvel", pa.list_(pa.float64())),
+    ("qpos", pa.list_(pa.float64())), ("qvel", pa.list_(pa.float32())),
     ("muscle_force", pa.list_(pa.float32())), ("activation", pa.list_(pa.float32())),
     ("contacts", pa.list_(CONTACT)), ("plan_cost", pa.float64()), ("cost", pa.float64()),
     ("exo_torque", pa.list_(pa.float32())), ("exo_power", pa.list_(pa.float32())),
 ])
+
+
+# Stored precision (docs/data.md): qpos in float64 (a replay's contact forces are that
+# sensitive to it), qvel in float32 (7 significant digits); muscle forces and activations
+# keep MUSCLE_MANTISSA_BITS of float32's 23 mantissa bits, rounded to nearest (relative error
+# <= 2**-13 = 1.2e-4: 0.006 N of a 50 N force). The dropped bits are zero, which the
+# byte-stream-split encoding stores in next to nothing.
+MUSCLE_MANTISSA_BITS = 12
+
+
+def rounded_mantissa(values, bits: int = MUSCLE_MANTISSA_BITS) -> np.ndarray:
+    """float32 values rounded to nearest with `bits` mantissa bits (ties away from zero)."""
+    u = np.ascontiguousarray(values, dtype=np.float32).view(np.uint32)
+    drop = 23 - bits
+    return ((u + np.uint32(1 << (drop - 1))) & np.uint32((0xFFFFFFFF << drop) & 0xFFFFFFFF)).view(np.float32)
 
 
 def package_versions() -> dict[str, str]:
@@ -74,23 +89,32 @@ def frames_path(out: str | os.PathLike) -> Path:
                        else p.name + ".frames.parquet")
 
 
-def frames_table(trial_id: str, frames) -> pa.Table:
-    n = len(frames.time)
-    com = np.array(frames.com).reshape(n, 3)
-    vel = np.array(frames.com_velocity).reshape(n, 2)
-    cen = np.array(frames.support_centroid).reshape(n, 2)
+def frames_table(trial_id: str, frames, every: int = 1) -> pa.Table:
+    """Every `every`-th recorded frame and the last; `frame` keeps each one's recorded index."""
+    total = len(frames.time)
+    keep = sorted(set(range(0, total, every)) | ({total - 1} if total else set()))
+    n = len(keep)
+
+    def pick(values):
+        return [values[i] for i in keep]
+
+    com = np.array(pick(frames.com)).reshape(n, 3)
+    vel = np.array(pick(frames.com_velocity)).reshape(n, 2)
+    cen = np.array(pick(frames.support_centroid)).reshape(n, 2)
     contacts = [[{"body": c["body"], "part": c["part"], "force": float(c["force"]),
-                  "x": c["pos"][0], "y": c["pos"][1], "z": c["pos"][2]} for c in fc] for fc in frames.contacts]
+                  "x": c["pos"][0], "y": c["pos"][1], "z": c["pos"][2]} for c in fc] for fc in pick(frames.contacts)]
     cols = {
-        "trial_id": [trial_id] * n, "frame": np.arange(n, dtype=np.int32), "time": frames.time,
+        "trial_id": [trial_id] * n, "frame": np.array(keep, dtype=np.int32), "time": pick(frames.time),
         "com_x": com[:, 0], "com_y": com[:, 1], "com_z": com[:, 2], "com_vx": vel[:, 0], "com_vy": vel[:, 1],
-        "support_cx": cen[:, 0], "support_cy": cen[:, 1], "com_inside": frames.com_inside,
-        "support_points": [np.asarray(p, np.float32).ravel() for p in frames.support_points],
-        "points_in_contact": [np.asarray(p, bool) for p in frames.points_in_contact],
-        "qpos": frames.qpos, "qvel": frames.qvel,
-        "muscle_force": frames.muscle_force, "activation": frames.activation,
-        "contacts": contacts, "plan_cost": frames.plan_cost, "cost": frames.cost,
-        "exo_torque": frames.exo_torque or [[]] * n, "exo_power": frames.exo_power or [[]] * n,
+        "support_cx": cen[:, 0], "support_cy": cen[:, 1], "com_inside": pick(frames.com_inside),
+        "support_points": [np.asarray(p, np.float32).ravel() for p in pick(frames.support_points)],
+        "points_in_contact": [np.asarray(p, bool) for p in pick(frames.points_in_contact)],
+        "qpos": pick(frames.qpos), "qvel": pick(frames.qvel),
+        "muscle_force": [rounded_mantissa(f) for f in pick(frames.muscle_force)],
+        "activation": [rounded_mantissa(a) for a in pick(frames.activation)],
+        "contacts": contacts, "plan_cost": pick(frames.plan_cost), "cost": pick(frames.cost),
+        "exo_torque": pick(frames.exo_torque) if frames.exo_torque else [[]] * n,
+        "exo_power": pick(frames.exo_power) if frames.exo_power else [[]] * n,
     }
     return pa.table({k: pa.array(v, type=FRAME_SCHEMA.field(k).type) for k, v in cols.items()},
                     schema=FRAME_SCHEMA)
@@ -190,9 +214,26 @@ def writable(path: str | os.PathLike) -> None:
             return
 
 
+def _leaf_types(t: pa.DataType, path: str):
+    """(dotted leaf column path, leaf type) of a column, through lists and structs."""
+    if pa.types.is_list(t):
+        yield from _leaf_types(t.value_type, f"{path}.list.element")
+    elif pa.types.is_struct(t):
+        for f in t:
+            yield from _leaf_types(f.type, f"{path}.{f.name}")
+    else:
+        yield path, t
+
+
 def parquet_writer(table: pa.Table):
-    """write(tmp) of a Parquet file with page checksums (read_table and verify_parquet check them)."""
-    return lambda tmp: pq.write_table(table, tmp, compression="zstd", write_page_checksum=True)
+    """write(tmp) of a Parquet file with page checksums (read_table and verify_parquet check them).
+    Floats are byte-stream split (lossless: each byte of the values stored together, which zstd
+    compresses better and writes faster); strings are dictionary-encoded."""
+    leaves = [leaf for f in table.schema for leaf in _leaf_types(f.type, f.name)]
+    floats = [p for p, t in leaves if pa.types.is_floating(t)]
+    strings = [p for p, t in leaves if pa.types.is_string(t)]
+    return lambda tmp: pq.write_table(table, tmp, compression="zstd", write_page_checksum=True,
+                                      use_byte_stream_split=floats or False, use_dictionary=strings or False)
 
 
 def write_parquet(path: str | os.PathLike, table: pa.Table) -> None:

@@ -3,8 +3,6 @@ low-level controller and the cost vectorised across particles."""
 
 from __future__ import annotations
 
-import copy
-
 import mujoco
 import mujoco.batch
 import numpy as np
@@ -21,17 +19,12 @@ _BAD_WARNINGS = [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWa
                                   mujoco.mjtWarning.mjWARN_BADQACC)]
 
 
-def rollout_model(model: mujoco.MjModel, timestep: float) -> mujoco.MjModel:
-    m = copy.copy(model)
-    m.opt.timestep = max(timestep, model.opt.timestep)
-    return m
-
-
 class Rollouts:
     def __init__(self, model: mujoco.MjModel, profile: Profile, config: HbcConfig, cost: BalanceCost,
                  exo: ExoPolicy | None = None, believed=None):
+        """model, profile: the rollouts' own (hbc/rollout_model.py), at the rollout timestep."""
         p = config.planner
-        self.model = rollout_model(model, p.rollout_timestep)
+        self.model = model
         self.profile = profile
         self.cost = cost
         self.steps = max(1, int(round(p.horizon / self.model.opt.timestep)))
@@ -57,13 +50,11 @@ class Rollouts:
             self.batch.step(stage=VEL)
 
     def costs(self, state: np.ndarray, target_length: np.ndarray, applied_controls: list | None = None,
-              exo_targets: tuple | None = None, com_trace: np.ndarray | None = None,
-              cost_trace: np.ndarray | None = None) -> np.ndarray:
+              exo_targets: tuple | None = None, com_trace: np.ndarray | None = None) -> np.ndarray:
         """Mean cost per step over the horizon for each particle's muscle-length target
         (`applied_controls`, if given, receives the controls of every step). exo_targets: per
         particle (hip-flexion targets (n, 2), pelvis-tilt target (n,)) of the exoskeleton.
-        com_trace: (steps, n, 3) and cost_trace: (steps, n), if given, receive every particle's
-        CoM and cost after every step."""
+        com_trace: (steps, n, 3), if given, receives every particle's CoM after every step."""
         b = self.batch
         b.state[:] = state
         b.forward(stage=VEL)
@@ -92,10 +83,7 @@ class Rollouts:
             s = state_from_arrays(self.profile, self.xpos, self.xmat, self.com, self.qpos,
                                   (com_xy - com_prev) / dt)
             com_prev = com_xy.copy()
-            step_cost = self.cost(s)
-            if cost_trace is not None:
-                cost_trace[k] = step_cost
-            total += step_cost
+            total += self.cost(s)
         bad = self.batch.warning[:, _BAD_WARNINGS, 0].sum(axis=1)
         dead |= bad > self._bad_before
         self._bad_before = bad.copy()

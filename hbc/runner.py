@@ -52,7 +52,7 @@ def run_seeds(setup: TrialSetup, seeds, duration: float, *, controller: str | co
         row = summarise(result, setup, seed, duration)
         rows.append(row)
         if frames_out is not None:
-            frame_tables.append(records.frames_table(row["trial_id"], result.frames))
+            frame_tables.append(records.frames_table(row["trial_id"], result.frames, setup.config.stored_every))
         if log:
             wall = time.perf_counter() - start
             log.write(f"trial {n}/{len(seeds)} done: {row['outcome']}, standing {row['standing_time']:.2f} s; "

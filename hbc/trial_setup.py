@@ -28,6 +28,7 @@ class TrialSetup:
     # the muscles the low-level controller inverts: None for the model's own; those of the
     # model before the condition weakened them when the controller does not know of it
     believed: MuscleParams | None
+    source: tuple = (None, None, None)  # (model name, model path, profile path) it was built from
 
     @property
     def weakened(self) -> tuple[str, ...]:
@@ -62,4 +63,4 @@ def prepare(model_name: str | None = None, condition: Condition | None = None, v
     if not config.controller.knows_injury and any(f < 1 for f in applied.values()):
         believed = MuscleParams.from_model(load_model(profile_source(model_name, profile_path), model_path,
                                                       exo=condition.exo))
-    return TrialSetup(model, profile, condition, applied, config, believed)
+    return TrialSetup(model, profile, condition, applied, config, believed, (model_name, model_path, profile_path))

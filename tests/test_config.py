@@ -1,3 +1,5 @@
+import re
+
 import pytest
 
 from hbc.config import HbcConfig, apply_overrides, config_from_dict
@@ -23,9 +25,13 @@ def test_values_and_overrides_reach_the_config():
     ({"cost": {"height": -1}}, "cost.height"),
     ({"nonsense": 1}, "unknown config key nonsense"),
     ({"planner": {"warm_start": 1}}, "planner.warm_start"),
+    ({"planner": {"replan": "sometimes"}}, "planner.replan='sometimes': must be one of every_execution, on_deviation"),
+    ({"planner": {"replan": "on_deviation", "replan_max_interval": 2.0}}, "planner.replan_max_interval=2.0"),
+    ({"planner": {"rollout_arms": "folded"}}, "planner.rollout_arms='folded': must be moving or welded"),
+    ({"stored_frame_rate": 1000.0}, "stored_frame_rate=1000.0: must be in (0, frame_rate=500.0]"),
 ])
 def test_bad_values_name_the_key(values, message):
-    with pytest.raises(ConfigError, match=message.replace(".", r"\.")):
+    with pytest.raises(ConfigError, match=re.escape(message)):
         config_from_dict(values)
 
 

@@ -83,3 +83,32 @@ def test_unreadable_or_missing_file_is_named(tmp_path):
 
 def test_frames_path():
     assert records.frames_path("out/trial.parquet").name == "trial.frames.parquet"
+
+
+def test_stored_frames_every_kth_and_the_last():
+    f = _frames(n=12)
+    table = records.frames_table("m/healthy/1", f, every=5)
+    assert table.column("frame").to_pylist() == [0, 5, 10, 11]
+    assert table.column("time").to_pylist() == pytest.approx([0.0, 0.01, 0.02, 0.022])
+    assert records.frames_table("m/healthy/1", f).num_rows == 12
+
+
+def test_stored_precision_of_the_frames(tmp_path):
+    """qpos exact, qvel float32, muscle forces and activations to 2**-13 of their value."""
+    f = _frames(n=2, nm=1000)
+    rng = np.random.default_rng(0)
+    forces = -rng.uniform(0.1, 2500.0, 1000)
+    f.muscle_force[0] = forces.astype(np.float32)
+    f.qpos[0] = np.pi * np.arange(4)
+    path = tmp_path / "t.frames.parquet"
+    records.write_parquet(path, records.frames_table("m/healthy/1", f))
+    back = records.read_table(path)
+    assert back.schema.field("qvel").type == pa.list_(pa.float32())
+    assert back.column("qpos").to_pylist()[0] == list(np.pi * np.arange(4))  # float64, bit for bit
+    stored = np.array(back.column("muscle_force").to_pylist()[0])
+    assert np.all(np.abs(stored - forces) <= 2**-13 * np.abs(forces) + 1e-3 * 2**-13)
+    assert np.abs(stored - forces).max() > 0  # rounded, not kept whole
+    meta = pq.ParquetFile(path).metadata.row_group(0)
+    encodings = {meta.column(i).path_in_schema: meta.column(i).encodings for i in range(meta.num_columns)}
+    assert "BYTE_STREAM_SPLIT" in encodings["muscle_force.list.element"]
+    assert "BYTE_STREAM_SPLIT" in encodings["qpos.list.element"]

@@ -1,0 +1,157 @@
+"""The workflow's aggregations at the paper's scale, on a dataset made of a real study's shards.
+
+python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
+
+1. Build (skipped when --out already holds it): every shard of the source study (its
+   `results/trials` and `results/frames`, which `snakemake --cores 2` wrote) is replicated
+   under new trial ids (copy k's seeds offset by k × 2**32, so healthy and injured replicas
+   stay paired by seed) until the conditions hold about --trials trials, laid out
+   as the study config `<out>/config/scale.yaml` plans its shards. Frames are written as the
+   pipeline writes them (hbc/records.py), all columns.
+2. Time, one after another: each analysis script of the workflow run by hand on that study
+   (`python workflow/scripts/<rule>.py study=config/scale.yaml`, the job Snakemake would
+   run), and `hbc query` over the views; wall time and peak resident memory of each.
+Target on a 2-core machine: each under 10 s, peak memory under 4 GB.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+RULES = ["events", "contact_sites", "balance_region", "com_trajectories", "rectus_femoris", "emg", "push_test",
+         "database", "claims"]
+QUERIES = {
+    "events by condition": "SELECT condition, count(*) n, avg(standing_time) FROM events GROUP BY ALL",
+    "mean CoM height of standing frames": "SELECT t.condition, avg(f.com_z) FROM frames f JOIN trials t "
+                                          "USING (trial_id) WHERE t.outcome = 'stood' GROUP BY ALL",
+    "one muscle's mean force": "SELECT t.condition, avg(f.muscle_force[100]) FROM frames f JOIN trials t "
+                               "USING (trial_id) GROUP BY ALL",
+}
+
+
+def replicate(job):
+    """One output shard pair: copies of a source shard pair under new trial ids."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    from hbc import records
+
+    src_trials, src_frames, copies, out_trials, out_frames = job
+    trials, frames = records.read_table(src_trials), records.read_table(src_frames)
+    t_parts, f_parts = [], []
+    for k in copies:
+        # a trial id is model/condition/seed: the copy's seed is offset by k × 2**32
+        new_id = {r["trial_id"]: f"{r['trial_id'].rsplit('/', 1)[0]}/{r['seed'] + k * 2**32}"
+                  for r in trials.select(["trial_id", "seed"]).to_pylist()}
+
+        def renamed(table):
+            ids = pc.dictionary_encode(table["trial_id"]).combine_chunks()
+            mapped = pa.array([new_id[x] for x in ids.dictionary.to_pylist()])
+            column = pa.DictionaryArray.from_arrays(ids.indices, mapped).cast(pa.string())
+            return table.set_column(table.schema.get_field_index("trial_id"), "trial_id", column)
+        t = renamed(trials)
+        t_parts.append(t.set_column(t.schema.get_field_index("seed"), "seed",
+                                    pc.add(t["seed"], pa.scalar(k * 2**32, pa.int64()))))
+        f_parts.append(renamed(frames))
+    records.atomic_writes([
+        (out_frames, records.parquet_writer(pa.concat_tables(f_parts).replace_schema_metadata(frames.schema.metadata))),
+        (out_trials, records.parquet_writer(pa.concat_tables(t_parts).replace_schema_metadata(trials.schema.metadata)))])
+    return sum(len(f) for f in f_parts)
+
+
+def build(source: Path, out: Path, target_trials: int, jobs: int) -> dict:
+    import yaml
+
+    from hbc.config import read_yaml
+
+    study = read_yaml(source / "config/config.yaml", "study config")
+    shards = sorted((source / "results/trials").glob("condition=*/shard-*.parquet"))
+    n_source = sum(int(s["trials"]) for s in study["conditions"].values())
+    copies = max(1, math.ceil(target_trials / n_source))
+    per = int(study["trials_per_shard"])
+    # each output shard holds `group` copies of one source shard: whole shards, fewer files
+    group = max(1, min(copies, 10))
+    work, conditions = [], {}
+    for shard in shards:
+        cond = shard.parent.name.split("=", 1)[1]
+        k = int(shard.stem.split("-")[1])
+        frames = source / "results/frames" / shard.parent.name / shard.name
+        n_cond = study["conditions"][cond]["trials"]
+        n_shards = math.ceil(n_cond / per)
+        for g in range(0, copies, group):
+            index = (g // group) * n_shards + k
+            name = f"condition={cond}/shard-{index}.parquet"
+            work.append((shard, frames, list(range(g, min(copies, g + group))), out / "results/trials" / name,
+                         out / "results/frames" / name))
+        conditions[cond] = n_shards * math.ceil(copies / group)
+    spec = json.loads(json.dumps(study))
+    for cond, n in conditions.items():  # the plan of shards: trials_per_shard × shards, one shard per file
+        spec["conditions"][cond]["trials"] = n * per * group
+    spec["trials_per_shard"] = per * group
+    out.mkdir(parents=True, exist_ok=True)
+    for name in ("Snakefile", "workflow", "config", "data", "envs"):
+        if (source / name).is_dir():
+            shutil.copytree(source / name, out / name, dirs_exist_ok=True)
+        else:
+            shutil.copy(source / name, out / name)
+    (out / "config/scale.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
+    for extra in ("baselines", "exo"):
+        if (source / "results" / extra).exists():
+            shutil.copytree(source / "results" / extra, out / "results" / extra, dirs_exist_ok=True)
+    start = time.perf_counter()
+    with ProcessPoolExecutor(jobs) as pool:
+        frames = sum(pool.map(replicate, work))
+    return {"copies": copies, "trials": copies * n_source, "frames": frames, "files": len(work),
+            "build_s": time.perf_counter() - start}
+
+
+def timed(cmd, cwd) -> dict:
+    """Wall time and peak resident memory of one command (GNU time's %M)."""
+    r = subprocess.run(["/usr/bin/time", "-f", "hbc-time %e %M", *cmd], cwd=cwd, capture_output=True, text=True)
+    line = [x for x in r.stderr.splitlines() if x.startswith("hbc-time ")][-1].split()
+    errors = [x for x in r.stderr.splitlines() if x.startswith("hbc: error") or "Error" in x]
+    return {"wall_s": float(line[1]), "peak_mb": int(line[2]) / 1024, "rc": r.returncode,
+            "error": errors[-1] if r.returncode and errors else ""}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--source", default=".", help="a study folder whose results/ a full run wrote")
+    ap.add_argument("--out", required=True, help="where the replicated study goes (about 30 GB at 4,500 trials)")
+    ap.add_argument("--trials", type=int, default=4500)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count())
+    ap.add_argument("--csv", default="results/query_scale.csv")
+    a = ap.parse_args()
+    source, out = Path(a.source).resolve(), Path(a.out).resolve()
+    if not (out / "config/scale.yaml").exists():
+        print(json.dumps(build(source, out, a.trials, a.jobs)), flush=True)
+    size = sum(f.stat().st_size for f in (out / "results/frames").rglob("*.parquet"))
+    print(f"frames on disk: {size / 1e9:.1f} GB", flush=True)
+    rows = []
+    py = sys.executable
+    for rule in RULES:
+        r = timed([py, f"workflow/scripts/{rule}.py", "study=config/scale.yaml"], out)
+        rows.append({"what": f"rule {rule}", **r})
+        print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
+    for name, sql in QUERIES.items():
+        r = timed([py, "-m", "hbc", "query", sql, "--results", "results"], out)
+        rows.append({"what": f"hbc query: {name}", **r})
+        print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
+    Path(a.csv).parent.mkdir(parents=True, exist_ok=True)
+    with open(a.csv, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

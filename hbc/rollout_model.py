@@ -1,0 +1,161 @@
+"""The model the planner's rollouts step: the trial's model at the rollout timestep, with the
+arms and hands welded where `planner.rollout_arms: welded`.
+
+Balance is planned with the legs and trunk (the planned joints); the arms only hang there,
+held by the low-level controller near the natural posture. Welding them in the rollouts
+(every joint of the profile's hand, forearm and upper-arm bodies fixed at its natural-posture
+angle, the muscles that act on those joints alone removed with their tendons) halves the
+cost of a rollout step on MyoFullBody. Every other muscle keeps the trial model's own force,
+length range and activation dynamics (a condition's weakening included), and the bodies keep
+their masses, so the rollouts' CoM and contacts are the trial's with the arms rigid.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from .model import model_xml_path, profile_source
+from .mj import posed
+from .muscle import MuscleParams
+from .profile import Profile, load_profile_file, resolve
+
+ARMS = ("hand", "forearm", "upper_arm")  # body regions whose joints `welded` fixes
+ROLLOUT_ARMS = ("moving", "welded")
+_MUSCLE_PRM = ("actuator_gainprm", "actuator_biasprm", "actuator_dynprm", "actuator_lengthrange",
+               "actuator_ctrlrange", "actuator_ctrllimited")
+
+
+@dataclass
+class RolloutModel:
+    model: mujoco.MjModel
+    profile: Profile  # resolved on this model, with the trial's natural posture
+    muscles: np.ndarray  # for each muscle of this model (MuscleParams order), its column in the trial's
+    reduced: bool
+    qpos: np.ndarray | None = None  # trial qpos address of each qpos of this model
+    dofs: np.ndarray | None = None  # trial dof of each dof
+    acts: np.ndarray | None = None  # trial act address of each act
+    actuators: np.ndarray | None = None  # trial actuator id of each actuator
+    equalities: np.ndarray | None = None  # trial equality id of each equality
+
+    def state(self, trial_model, data: mujoco.MjData, out: np.ndarray) -> np.ndarray:
+        """The integration state of `data` (of the trial's model) in this model's layout."""
+        if not self.reduced:
+            mujoco.mj_getState(trial_model, data, out, mujoco.mjtState.mjSTATE_INTEGRATION)
+            return out
+        d = self._data
+        d.time = data.time
+        d.qpos[:] = data.qpos[self.qpos]
+        d.qvel[:] = data.qvel[self.dofs]
+        d.act[:] = data.act[self.acts]
+        d.qacc_warmstart[:] = data.qacc_warmstart[self.dofs]
+        d.ctrl[:] = data.ctrl[self.actuators]
+        d.eq_active[:] = data.eq_active[self.equalities]
+        mujoco.mj_getState(self.model, d, out, mujoco.mjtState.mjSTATE_INTEGRATION)
+        return out
+
+    def believed(self, params: MuscleParams | None) -> MuscleParams | None:
+        """The trial's believed muscle parameters for this model's muscles."""
+        if params is None or not self.reduced:
+            return params
+        own = MuscleParams.from_model(self.model)
+        rows = self.muscles
+        return dataclasses.replace(own, gainprm=params.gainprm[rows], biasprm=params.biasprm[rows],
+                                   dynprm=params.dynprm[rows], lengthrange=params.lengthrange[rows],
+                                   acc0=params.acc0[rows], ctrlrange=params.ctrlrange[rows])
+
+
+def _effective_force(model: mujoco.MjModel, prm: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """Peak force of muscles whose force MuJoCo derives from scale / acc0, made explicit."""
+    force = prm[ids, 2]
+    return np.where(force < 0, prm[ids, 3] / np.maximum(mujoco.mjMINVAL, model.actuator_acc0[ids]), force)
+
+
+def rollout_model(model: mujoco.MjModel, profile: Profile, timestep: float, arms: str, exo=None,
+                  model_name=None, model_path=None, profile_path=None) -> RolloutModel:
+    """model: the trial's (a condition's changes applied)."""
+    trial_muscles = MuscleParams.from_model(model).ids
+    if arms == "moving":
+        m = copy.copy(model)
+        m.opt.timestep = max(timestep, model.opt.timestep)
+        return RolloutModel(m, profile, np.arange(len(trial_muscles)), reduced=False)
+    from .exo import add_actuators
+
+    # the arms' bodies whose joints are all hinges or slides (a body keeping a ball joint is not fixed)
+    scalar = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+    bodies = [b for b in range(model.nbody) if profile.body_region[b] in ARMS and model.body_jntnum[b]
+              and all(int(model.jnt_type[j]) in scalar for j in range(model.body_jntadr[b],
+                                                                    model.body_jntadr[b] + model.body_jntnum[b]))]
+    weld = [j for b in bodies for j in range(model.body_jntadr[b], model.body_jntadr[b] + model.body_jntnum[b])]
+    d = posed(model, profile.q_ref)
+    mujoco.mj_comPos(model, d)
+    mujoco.mj_tendon(model, d)
+    mujoco.mj_transmission(model, d)
+    moment = np.zeros((model.nu, model.nv))
+    mujoco.mju_sparse2dense(moment, d.actuator_moment, d.moment_rownnz, d.moment_rowadr, d.moment_colind)
+    kept_dofs = np.setdiff1d(np.arange(model.nv), model.jnt_dofadr[weld])
+    arm_only = [int(a) for a in trial_muscles if np.abs(moment[a, kept_dofs]).max() < 1e-9]  # structural zeros
+
+    raw = load_profile_file(profile_source(model_name, profile_path))
+    spec = mujoco.MjSpec.from_file(str(model_xml_path(raw, model_path)))
+    if exo is not None:
+        add_actuators(spec, raw["hip_flexion"], exo)
+    welded_bodies = sorted({int(model.jnt_bodyid[j]) for j in weld})
+    for b in welded_bodies:  # fix each welded body where the natural posture puts it
+        parent = model.body_parentid[b]
+        rel_pos = d.xmat[parent].reshape(3, 3).T @ (d.xpos[b] - d.xpos[parent])
+        rel_quat = np.zeros(4)
+        conj = np.zeros(4)
+        mujoco.mju_negQuat(conj, d.xquat[parent])
+        mujoco.mju_mulQuat(rel_quat, conj, d.xquat[b])
+        body = spec.body(model.body(b).name)
+        body.pos, body.quat = rel_pos, rel_quat
+        body.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
+    for a in arm_only:
+        tendon = int(model.actuator_trnid[a, 0]) if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_TENDON else -1
+        spec.delete(spec.actuator(model.actuator(a).name))
+        if tendon >= 0:
+            spec.delete(spec.tendon(model.tendon(tendon).name))
+    for e in reversed(range(model.neq)):  # couplings of the welded joints go with them
+        if model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT and {model.eq_obj1id[e], model.eq_obj2id[e]} & set(weld):
+            spec.delete(spec.equalities[e])
+    for j in weld:
+        spec.delete(spec.joint(model.joint(j).name))
+    for key in list(spec.keys):
+        spec.delete(key)
+    spec.compiler.LRopt.mode = mujoco.mjtLRMode.mjLRMODE_NONE  # the trial model's length ranges are copied in
+    m = spec.compile()
+    m.opt.timestep = max(timestep, model.opt.timestep)
+
+    def trial_id(kind, name):
+        return model.actuator(name).id if kind == "actuator" else model.joint(name).id
+
+    actuators = np.array([trial_id("actuator", m.actuator(i).name) for i in range(m.nu)])
+    joints = np.array([trial_id("joint", m.joint(j).name) for j in range(m.njnt)])
+    widths = {int(mujoco.mjtJoint.mjJNT_FREE): (7, 6), int(mujoco.mjtJoint.mjJNT_BALL): (4, 3)}
+    qpos, dofs = np.empty(m.nq, int), np.empty(m.nv, int)
+    for j, tj in enumerate(joints):
+        nq, nv = widths.get(int(m.jnt_type[j]), (1, 1))
+        qpos[m.jnt_qposadr[j]: m.jnt_qposadr[j] + nq] = np.arange(nq) + model.jnt_qposadr[tj]
+        dofs[m.jnt_dofadr[j]: m.jnt_dofadr[j] + nv] = np.arange(nv) + model.jnt_dofadr[tj]
+    acts = np.array([model.actuator_actadr[t] for i, t in enumerate(actuators) if m.actuator_actadr[i] >= 0], int)
+    kept_eq = [e for e in range(model.neq) if not (model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT
+                                                  and {model.eq_obj1id[e], model.eq_obj2id[e]} & set(weld))]
+    assert len(kept_eq) == m.neq
+    # every kept actuator as the trial model has it: its force, length range and dynamics
+    for name in _MUSCLE_PRM:
+        getattr(m, name)[:] = getattr(model, name)[actuators]
+    m.actuator_gainprm[:, 2] = _effective_force(model, model.actuator_gainprm, actuators)
+    m.actuator_biasprm[:, 2] = _effective_force(model, model.actuator_biasprm, actuators)
+    own = resolve({**raw, "posture": {}}, m)  # the natural posture is the trial's, mapped below
+    rp = dataclasses.replace(own, q_ref=profile.q_ref[qpos], forward=profile.forward)
+    column = {int(t): k for k, t in enumerate(trial_muscles)}
+    muscles = np.array([column[int(t)] for t in actuators[MuscleParams.from_model(m).ids]])
+    rm = RolloutModel(m, rp, muscles, reduced=True, qpos=qpos, dofs=dofs, acts=acts, actuators=actuators,
+                      equalities=np.array(kept_eq, int))
+    rm._data = mujoco.MjData(m)
+    return rm

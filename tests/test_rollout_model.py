@@ -1,0 +1,60 @@
+"""The rollouts' model with the arms welded (hbc/rollout_model.py) and replanning on deviation."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from hbc.model import Condition
+from hbc.muscle import MuscleParams
+from hbc.rollout_model import rollout_model
+from hbc.runner import run_seed
+from hbc.trial import seeded_start
+from hbc.trial_setup import prepare
+
+FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.04, "execution": 0.02, "threads": 1}}
+
+
+@pytest.fixture(scope="module")
+def injured():
+    return prepare("myofullbody", Condition("injured", {"rectus_femoris.left": 0.1}), FAST)
+
+
+def test_welded_arms_keep_the_legs_and_trunk_as_the_trial_has_them(injured):
+    s = injured
+    rm = rollout_model(s.model, s.profile, 0.004, "welded", None, *s.source)
+    m = rm.model
+    assert m.nq < s.model.nq and m.nu < s.model.nu and m.opt.timestep == 0.004
+    assert set(s.profile.planned_joints) <= {m.joint(j).name for j in range(m.njnt)}
+    # every kept muscle has the trial's peak force (the injury included), length range and dynamics
+    trial, own = MuscleParams.from_model(s.model), MuscleParams.from_model(m)
+    np.testing.assert_allclose(own.peak_force(), trial.peak_force()[rm.muscles], rtol=1e-12)
+    np.testing.assert_array_equal(own.lengthrange, trial.lengthrange[rm.muscles])
+    rf = m.actuator("recfem_l").id
+    assert own.peak_force()[list(own.ids).index(rf)] == pytest.approx(0.1 * MuscleParams.from_model(
+        prepare("myofullbody", values=FAST).model).peak_force()[list(trial.ids).index(s.model.actuator("recfem_l").id)])
+    # at the start (arms at the natural posture) the rollout model's state is the trial's, its CoM too
+    data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
+    state = np.empty(mujoco.mj_stateSize(m, mujoco.mjtState.mjSTATE_INTEGRATION))
+    rm.state(s.model, data, state)
+    d = mujoco.MjData(m)
+    mujoco.mj_setState(m, d, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(d.subtree_com[0], data.subtree_com[0], atol=1e-9)
+    np.testing.assert_allclose(d.qpos, data.qpos[rm.qpos])
+
+
+def test_moving_arms_are_the_trial_model_itself(injured):
+    rm = rollout_model(injured.model, injured.profile, 0.004, "moving")
+    assert not rm.reduced and rm.model.nq == injured.model.nq and rm.model.opt.timestep == 0.004
+
+
+def test_planning_on_deviation_with_no_tolerance_plans_every_execution():
+    every = prepare("myofullbody", values=FAST)
+    tight = every.with_values({"planner": {**FAST["planner"], "replan": "on_deviation", "replan_tolerance": 1e-12,
+                                           "replan_velocity_tolerance": 1e-12, "replan_max_interval": 0.04}})
+    loose = every.with_values({"planner": {**FAST["planner"], "replan": "on_deviation", "replan_tolerance": 1e3,
+                                           "replan_velocity_tolerance": 1e3, "replan_max_interval": 0.04}})
+    a, b = run_seed(every, 2, 0.12), run_seed(tight, 2, 0.12)
+    np.testing.assert_array_equal(np.array(a.frames.qpos), np.array(b.frames.qpos))
+    assert a.plans == b.plans == 6
+    assert run_seed(loose, 2, 0.12).plans == 3  # only at the longest interval
