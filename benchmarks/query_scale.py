@@ -8,7 +8,8 @@ python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
    stay paired by seed) until the conditions hold about --trials trials, laid out
    as the study config `<out>/config/scale.yaml` plans its shards. Frames are written as the
    pipeline writes them (hbc/records.py), all columns.
-2. Time, one after another: each analysis script of the workflow run by hand on that study
+2. Time, one after another: the page-checksum check of every shard (once per file version,
+   hbc/records.py), then each analysis script of the workflow run by hand on that study
    (`python workflow/scripts/<rule>.py study=config/scale.yaml`, the job Snakemake would
    run), and `hbc query` over the views; wall time and peak resident memory of each.
 Target on a 2-core machine: each under 10 s, peak memory under 4 GB.
@@ -137,6 +138,13 @@ def main():
     print(f"frames on disk: {size / 1e9:.1f} GB", flush=True)
     rows = []
     py = sys.executable
+    # every shard's pages checked once (database.connect remembers it per file version)
+    check = ("import glob; from hbc import database; "
+             "database.connect(sorted(glob.glob('results/trials/**/*.parquet', recursive=True)), "
+             "sorted(glob.glob('results/frames/**/*.parquet', recursive=True)))")
+    r = timed([py, "-c", check], out)
+    rows.append({"what": "page checksums of every shard, once", **r})
+    print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
     for rule in RULES:
         r = timed([py, f"workflow/scripts/{rule}.py", "study=config/scale.yaml"], out)
         rows.append({"what": f"rule {rule}", **r})

@@ -51,8 +51,9 @@ class PlannerConfig:
     replan_velocity_tolerance: float = 0.1  # m/s
     replan_max_interval: float = 0.3  # s
     # "welded": the rollouts step the model with its arms and hands fixed at the natural
-    # posture (hbc/rollout_model.py); "moving": the trial's model as it is
-    rollout_arms: str = "moving"
+    # posture (hbc/rollout_model.py; on MyoFullBody 1.9x the simulated seconds per CPU second,
+    # 19 of 20 seeds standing against 18 of 20, docs/status.md); "moving": the trial's model
+    rollout_arms: str = "welded"
 
 
 @dataclass(frozen=True)

@@ -35,10 +35,10 @@ REBUILD = "rm {path} && snakemake --cores 2"
 
 def connect(trials, frames, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
     """A connection with the views over these files (lists of paths, whose page checksums are
-    verified first, or globs)."""
+    verified first, once per version of each file: records.verify_parquet; or globs)."""
     for files in (trials, frames):
         if not isinstance(files, (str, Path)):
-            verify_parquet(files, REBUILD)
+            verify_parquet(files, REBUILD, remember=True)
     return create_views(duckdb.connect(database), trials, frames)
 
 

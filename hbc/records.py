@@ -271,11 +271,26 @@ def check_footers(paths, rebuild: str) -> None:
                            f"rebuild it: {rebuild.format(path=path)}") from None
 
 
-def verify_parquet(paths, rebuild: str | None = None) -> None:
+def _verified_mark(path: Path) -> Path:
+    return path.with_name(f".{path.name}.verified")
+
+
+def _version(path: Path) -> str:
+    st = path.stat()
+    return f"{st.st_size} {st.st_mtime_ns}"
+
+
+def verify_parquet(paths, rebuild: str | None = None, remember: bool = False) -> None:
     """Read every page of every file, checking its checksum (batch by batch, so memory stays
-    small); the first damaged file is named, with how to rebuild it."""
-    for path in paths:
+    small); the first damaged file is named, with how to rebuild it. remember: a file checked
+    whole is marked (`.NAME.verified` beside it, holding its size and modification time), and
+    not read again until it changes: at a study's scale every analysis job would otherwise read
+    every shard whole."""
+    for path in map(Path, paths):
+        mark = _verified_mark(path)
         try:
+            if remember and mark.is_file() and mark.read_text() == _version(path):
+                continue
             for _ in pq.ParquetFile(path, page_checksum_verification=True).iter_batches(batch_size=4096):
                 pass
         except FileNotFoundError:
@@ -283,6 +298,11 @@ def verify_parquet(paths, rebuild: str | None = None) -> None:
         except (pa.ArrowInvalid, OSError) as e:
             how = f"; rebuild it: {rebuild.format(path=path)}" if rebuild else ""
             raise HbcError(f"damaged Parquet file {path} ({str(e).splitlines()[0]}){how}") from None
+        if remember:
+            try:
+                atomic_write(mark, lambda tmp, v=_version(path): Path(tmp).write_text(v))
+            except (OSError, HbcError):  # a read-only copy of the results is checked every time
+                pass
 
 
 def file_metadata(path: str | os.PathLike) -> dict[str, object]:

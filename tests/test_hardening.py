@@ -276,3 +276,23 @@ def test_a_summary_and_frames_of_different_runs_are_refused(tmp_path):
     records.write_parquet(records.frames_path(out), records.with_metadata(frames, {"record_id": "another-run"}))
     with pytest.raises(HbcError, match="not from the same run"):
         load_trial(str(out))
+
+
+def test_a_shard_checked_whole_is_not_read_again_until_it_changes(tmp_path, monkeypatch):
+    from hbc import database
+
+    trials, frames = tmp_path / "trials.parquet", tmp_path / "frames.parquet"
+    records.write_parquet(trials, records.trial_table([{"trial_id": "a"}]))
+    records.write_parquet(frames, pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}))
+    database.connect([trials], [frames]).close()
+    assert (tmp_path / ".frames.parquet.verified").is_file()
+    import pyarrow.parquet as pq
+
+    reads = []
+    real = pq.ParquetFile
+    monkeypatch.setattr(pq, "ParquetFile", lambda *a, **k: reads.append(a[0]) or real(*a, **k))
+    database.connect([trials], [frames]).close()
+    assert reads == []  # both marked, neither read whole again
+    _flip_a_byte(frames)  # a changed file is read again, and its damage found
+    with pytest.raises(HbcError, match="damaged Parquet file .*frames.parquet"):
+        database.connect([trials], [frames])
