@@ -26,6 +26,7 @@ class ControllerConfig:
 
 
 REPLAN = ("every_execution", "on_deviation")
+ROLLOUT_ARMS = ("moving", "welded")
 
 
 @dataclass(frozen=True)
@@ -106,7 +107,7 @@ class HbcConfig:
             (0 <= p.sigma_min <= 1, "planner.sigma_min", "must be in [0, 1]", p.sigma_min),
             (p.threads >= 0, "planner.threads", "must be >= 0", p.threads),
             (p.replan in REPLAN, "planner.replan", f"must be one of {', '.join(REPLAN)}", p.replan),
-            (p.rollout_arms in ("moving", "welded"), "planner.rollout_arms", "must be moving or welded",
+            (p.rollout_arms in ROLLOUT_ARMS, "planner.rollout_arms", f"must be {' or '.join(ROLLOUT_ARMS)}",
              p.rollout_arms),
             (p.replan_tolerance > 0, "planner.replan_tolerance", "must be > 0", p.replan_tolerance),
             (p.replan_velocity_tolerance > 0, "planner.replan_velocity_tolerance", "must be > 0",

@@ -121,11 +121,11 @@ class HBC(MuscleLengthTracking):
             self.sigma0 = np.append(self.sigma0, exo.tilt_sigma)
             self.start_mean = np.append(self.start_mean, 0.0)
         self.lower, self.upper = lo, hi
-        self.exec_steps = max(1, int(round(config.planner.execution / model.opt.timestep)))
+        self.exec_steps = max(1, int(round(p.execution / model.opt.timestep)))
         self.state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
-        self.on_deviation = config.planner.replan == "on_deviation"
+        self.on_deviation = p.replan == "on_deviation"
         r = self.rollouts
-        self.trace = np.empty((r.steps, config.planner.particles, 3)) if self.on_deviation else None
+        self.trace = np.empty((r.steps, p.particles, 3)) if self.on_deviation else None
         self.trace_age = np.arange(r.steps + 1) * r.model.opt.timestep  # ages of the predicted CoM path
 
     def reset(self, data, rng):
@@ -208,7 +208,6 @@ def _sac(setup, policy=None, sac_settings=None):
 # name -> factory(setup, **options): the CLI's --controller, the baselines and the study
 # config's baselines.controllers all read this
 CONTROLLERS = {"hbc": HBC, "posture": PostureHold, "passive": Passive, "sac": _sac}
-BASELINES = ("posture", "passive", "sac")  # what HBC is compared with
 
 
 def check_name(name: str, where: str = "controller") -> str:

@@ -21,7 +21,6 @@ def test_one_registry_serves_the_cli_and_the_baselines():
     simulate = next(a for a in parser()._subparsers._group_actions[0].choices["simulate"]._actions
                     if a.dest == "controller")
     assert simulate.choices == list(controllers.CONTROLLERS)
-    assert set(controllers.BASELINES) < set(controllers.CONTROLLERS)
     with pytest.raises(ConfigError, match="unknown controller 'ppo' .known: hbc, posture, passive, sac"):
         controllers.check_name("ppo")
 

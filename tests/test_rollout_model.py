@@ -30,8 +30,14 @@ def test_welded_arms_keep_the_legs_and_trunk_as_the_trial_has_them(injured):
     np.testing.assert_allclose(own.peak_force(), trial.peak_force()[rm.muscles], rtol=1e-12)
     np.testing.assert_array_equal(own.lengthrange, trial.lengthrange[rm.muscles])
     rf = m.actuator("recfem_l").id
-    assert own.peak_force()[list(own.ids).index(rf)] == pytest.approx(0.1 * MuscleParams.from_model(
-        prepare("myofullbody", values=FAST).model).peak_force()[list(trial.ids).index(s.model.actuator("recfem_l").id)])
+    healthy = prepare("myofullbody", values=FAST)
+    healthy_rm = rollout_model(healthy.model, healthy.profile, 0.004, "welded", None, *healthy.source)
+    healthy_rf = MuscleParams.from_model(healthy_rm.model).peak_force()[list(own.ids).index(rf)]
+    # the compiled structure is shared between setups; each gets its own trial's muscles
+    assert healthy_rm.model is not m and healthy_rm.model.nq == m.nq
+    assert own.peak_force()[list(own.ids).index(rf)] == pytest.approx(0.1 * healthy_rf)
+    assert healthy_rf == pytest.approx(MuscleParams.from_model(healthy.model).peak_force()[
+        list(trial.ids).index(s.model.actuator("recfem_l").id)])
     # at the start (arms at the natural posture) the rollout model's state is the trial's, its CoM too
     data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
     state = np.empty(mujoco.mj_stateSize(m, mujoco.mjtState.mjSTATE_INTEGRATION))
