@@ -19,6 +19,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/trials.smk"
+include: "workflow/rules/muscles.smk"
 include: "workflow/rules/events.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/database.smk"

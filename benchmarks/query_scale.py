@@ -1,6 +1,6 @@
 """The workflow's aggregations at the paper's scale, on a dataset made of a real study's shards.
 
-python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
+python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500 [--study config/config.yaml]
 
 1. Build (skipped when --out already holds it): every shard of the source study (its
    `results/trials` and `results/frames`, which `snakemake --cores 2` wrote) is replicated
@@ -9,10 +9,12 @@ python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
    as the study config `<out>/config/scale.yaml` plans its shards. Frames are written as the
    pipeline writes them (hbc/records.py), all columns.
 2. Time, one after another: the page-checksum check of every shard (once per file version,
-   hbc/records.py), then each analysis script of the workflow run by hand on that study
+   hbc/records.py); the per-trial muscle means of every shard (rule muscle_means, one job per
+   shard, --jobs processes; done once per shard, as Snakemake would); then each analysis script of the workflow run by hand on that study
    (`python workflow/scripts/<rule>.py study=config/scale.yaml`, the job Snakemake would
    run), and `hbc query` over the views; wall time and peak resident memory of each.
-Target on a 2-core machine: each under 10 s, peak memory under 4 GB.
+Target on a 2-core machine: each under 10 s, peak memory under 4 GB. Rules the source study
+has no data for (the push test without an exoskeleton) are reported as not run.
 """
 
 import argparse
@@ -33,8 +35,10 @@ QUERIES = {
     "events by condition": "SELECT condition, count(*) n, avg(standing_time) FROM events GROUP BY ALL",
     "mean CoM height of standing frames": "SELECT t.condition, avg(f.com_z) FROM frames f JOIN trials t "
                                           "USING (trial_id) WHERE t.outcome = 'stood' GROUP BY ALL",
-    "one muscle's mean force": "SELECT t.condition, avg(f.muscle_force[100]) FROM frames f JOIN trials t "
-                               "USING (trial_id) GROUP BY ALL",
+    "one muscle's mean force, frames": "SELECT t.condition, avg(f.muscle_force[100]) FROM frames f JOIN trials t "
+                                       "USING (trial_id) GROUP BY ALL",
+    "one muscle's mean force, muscle_means": "SELECT condition, avg(mean_force) FROM muscle_means "
+                                             "WHERE muscle_index = 99 AND period = 'standing' GROUP BY ALL",
 }
 
 
@@ -68,12 +72,37 @@ def replicate(job):
     return sum(len(f) for f in f_parts)
 
 
-def build(source: Path, out: Path, target_trials: int, jobs: int) -> dict:
+def muscle_means(job):
+    """One shard's muscle_means table, as the rule writes it; its CPU seconds."""
+    from hbc.muscle_means import shard_means
+    from hbc.records import write_parquet
+
+    trials, frames, out, settle = job
+    start = time.process_time()
+    write_parquet(out, shard_means(trials, frames, settle))
+    return time.process_time() - start
+
+
+def build_muscle_means(out: Path, jobs: int) -> dict:
+    from hbc.config import read_yaml
+
+    settle = read_yaml(out / "config/scale.yaml", "study config").get("analysis", {}).get("settle_time", 0.5)
+    work = [(t, out / "results/frames" / t.parent.name / t.name, out / "results/muscles" / t.parent.name / t.name,
+             settle) for t in sorted((out / "results/trials").glob("condition=*/shard-*.parquet"))]
+    work = [w for w in work if not w[2].exists()]
+    start = time.perf_counter()
+    with ProcessPoolExecutor(jobs) as pool:
+        cpu = list(pool.map(muscle_means, work))
+    return {"shards": len(work), "wall_s": time.perf_counter() - start, "cpu_s": sum(cpu),
+            "cpu_s_per_shard": sum(cpu) / len(cpu) if cpu else 0.0}
+
+
+def build(source: Path, out: Path, target_trials: int, jobs: int, study_file: str) -> dict:
     import yaml
 
     from hbc.config import read_yaml
 
-    study = read_yaml(source / "config/config.yaml", "study config")
+    study = read_yaml(source / study_file, "study config")
     shards = sorted((source / "results/trials").glob("condition=*/shard-*.parquet"))
     n_source = sum(int(s["trials"]) for s in study["conditions"].values())
     copies = max(1, math.ceil(target_trials / n_source))
@@ -128,12 +157,13 @@ def main():
     ap.add_argument("--source", default=".", help="a study folder whose results/ a full run wrote")
     ap.add_argument("--out", required=True, help="where the replicated study goes (about 30 GB at 4,500 trials)")
     ap.add_argument("--trials", type=int, default=4500)
+    ap.add_argument("--study", default="config/config.yaml", help="the source study's config, relative to --source")
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--csv", default="results/query_scale.csv")
     a = ap.parse_args()
     source, out = Path(a.source).resolve(), Path(a.out).resolve()
     if not (out / "config/scale.yaml").exists():
-        print(json.dumps(build(source, out, a.trials, a.jobs)), flush=True)
+        print(json.dumps(build(source, out, a.trials, a.jobs, a.study)), flush=True)
     size = sum(f.stat().st_size for f in (out / "results/frames").rglob("*.parquet"))
     print(f"frames on disk: {size / 1e9:.1f} GB", flush=True)
     rows = []
@@ -145,7 +175,17 @@ def main():
     r = timed([py, "-c", check], out)
     rows.append({"what": "page checksums of every shard, once", **r})
     print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
+    m = build_muscle_means(out, a.jobs)
+    rows.append({"what": f"rule muscle_means, {m['shards']} shards on {a.jobs} processes", "wall_s": m["wall_s"],
+                 "peak_mb": float("nan"), "rc": 0, "error": f"{m['cpu_s_per_shard']:.2f} CPU s a shard"})
+    print(f"{rows[-1]['what']:40s} {m['wall_s']:7.1f} s  {rows[-1]['error']}", flush=True)
+    import yaml
+    has_exo = bool(yaml.safe_load((out / "config/scale.yaml").read_text()).get("exoskeleton"))
     for rule in RULES:
+        if rule == "push_test" and not has_exo:
+            rows.append({"what": f"rule {rule}", "wall_s": float("nan"), "peak_mb": float("nan"), "rc": 0,
+                         "error": "not run: the source study has no push test"})
+            continue
         r = timed([py, f"workflow/scripts/{rule}.py", "study=config/scale.yaml"], out)
         rows.append({"what": f"rule {rule}", **r})
         print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)

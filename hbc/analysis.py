@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats
 
-from . import support
+from . import muscle_means, support
 
 # the profile's body regions against the regions of the clinical fall studies (data/reference)
 CLINICAL_REGION = {
@@ -81,26 +81,9 @@ def highest_density_region(points: np.ndarray, mass: float = 0.5, bin_size: floa
     }
 
 
-def rms(x: np.ndarray, axis=0) -> np.ndarray:
-    return np.sqrt(np.mean(np.square(np.asarray(x, float)), axis=axis))
-
-
 def share_of_sum(values: dict[str, float]) -> dict[str, float]:
     total = sum(values.values())
     return {k: (v / total if total > 0 else np.nan) for k, v in values.items()}
-
-
-def muscle_selection(muscles: list[str], groups: dict, wanted: dict[str, list[tuple[str, str]]]):
-    """Pick muscles out of the frames' lists. wanted: label -> [(group, side), ...].
-    Returns the 1-based list positions for SQL's list_select and, per label, the
-    positions of its muscles within that selection."""
-    index = {m: i for i, m in enumerate(muscles)}
-    names = list(dict.fromkeys(m for pairs in wanted.values() for g, side in pairs for m in groups[g][side]))
-    missing = [m for m in names if m not in index]
-    if missing:
-        raise KeyError(f"muscles not in the recorded frames: {', '.join(missing)}")
-    within = {label: [names.index(m) for g, side in pairs for m in groups[g][side]] for label, pairs in wanted.items()}
-    return [index[m] + 1 for m in names], within
 
 
 def start_centroids(df) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -172,30 +155,17 @@ def contact_sites(df, forward) -> tuple[dict, list[dict]]:
     return counts, positions
 
 
-def per_trial_muscle_means(df, columns: dict[str, list[int]], value: str) -> list[dict]:
-    """Mean of |value| over frames and over the muscles of each column group, per trial.
-    columns: name -> positions into df[value] lists (0-based)."""
-    out = []
-    for (cond, tid), g in df.group_by("condition", "trial_id", maintain_order=True):
-        v = np.abs(np.asarray(g[value].to_list(), float))
-        for name, cols in columns.items():
-            out.append({"condition": cond, "trial_id": tid, "name": name, "mean": float(v[:, cols].mean())})
-    return out
-
-
-def emg_summary(df, columns: dict[str, list[int]]) -> list[dict]:
+def emg_summary(rows, groups: dict[str, list[str]]) -> list[dict]:
     """Per condition and muscle group: RMS activation over standing frames (as % of full
-    activation, comparable to %MVC), averaged over trials and sides, and its share of the sum."""
+    activation, comparable to %MVC), averaged over the group's muscles (both sides) and over
+    trials, and its share of the sum. rows: the muscle_means view's, period standing."""
     out = []
-    for (cond,), g in df.group_by("condition", maintain_order=True):
-        act = np.asarray(g["activation"].to_list(), float)
-        trial = g["trial_id"].to_numpy()
-        rms_by = {}
-        for name, cols in columns.items():
-            per_trial = [rms(act[trial == t][:, cols], axis=0).mean() for t in np.unique(trial)]
-            rms_by[name] = 100 * float(np.mean(per_trial))
+    for (cond,), g in rows.group_by("condition", maintain_order=True):
+        per_trial = muscle_means.group_means(g, groups, "rms_activation")
+        trials = len({r["trial_id"] for r in per_trial})
+        rms_by = {name: 100 * float(np.mean([r["mean"] for r in per_trial if r["name"] == name])) for name in groups}
         shares = share_of_sum(rms_by)
-        out += [{"condition": cond, "muscle": m, "trials": len(np.unique(trial)), "rms_activation_pct": v,
+        out += [{"condition": cond, "muscle": m, "trials": trials, "rms_activation_pct": v,
                  "share_pct": 100 * shares[m]} for m, v in rms_by.items()]
     return out
 

@@ -14,7 +14,8 @@ import math
 import numpy as np
 from scipy import stats
 
-from .analysis import highest_density_region, rms, to_body_frame, wilson
+from .analysis import highest_density_region, to_body_frame, wilson
+from .muscle_means import group_means
 
 B = 2000  # bootstrap resamples
 Z_ALPHA, Z_POWER = stats.norm.ppf(0.975), stats.norm.ppf(0.80)
@@ -295,11 +296,10 @@ def per_trial_com(df, forward, start_centroids) -> dict[str, tuple[str, int, np.
     return out
 
 
-def per_trial_rms_pct(df, columns: dict[str, list[int]]) -> dict[str, dict[str, float]]:
-    """trial_id -> muscle group -> RMS activation (%) over frames, averaged over sides."""
-    out = {}
-    for (tid,), g in df.group_by("trial_id", maintain_order=True):
-        act = np.asarray(g["activation"].to_list(), float)
-        out[tid] = {name: 100 * float(rms(act[:, cols], axis=0).mean()) for name, cols in columns.items()}
+def per_trial_rms_pct(rows, groups: dict[str, list[str]]) -> dict[str, dict[str, float]]:
+    """trial_id -> muscle group -> RMS activation (%) over frames, averaged over the group's
+    muscles (rows: the muscle_means view's, period standing)."""
+    out: dict[str, dict[str, float]] = {}
+    for r in group_means(rows, groups, "rms_activation"):
+        out.setdefault(r["trial_id"], {})[r["name"]] = 100 * r["mean"]
     return out
-

@@ -1,4 +1,5 @@
-"""The study's records in DuckDB: views `trials`, `frames`, `events` over the Parquet shards."""
+"""The study's records in DuckDB: views `trials`, `frames`, `events` over the Parquet shards,
+and `muscle_means` over the per-trial muscle tables (hbc/muscle_means.py) where given."""
 
 from __future__ import annotations
 
@@ -20,10 +21,14 @@ def _source(files) -> str:
     return "[" + ", ".join(f"'{f}'" for f in items) + "]"
 
 
-def create_views(con: duckdb.DuckDBPyConnection, trials, frames) -> duckdb.DuckDBPyConnection:
+def create_views(con: duckdb.DuckDBPyConnection, trials, frames, muscles=None) -> duckdb.DuckDBPyConnection:
     sql = resources.files("hbc.sql").joinpath("views.sql").read_text()
     try:
-        con.execute(sql.replace("{trials}", _source(trials)).replace("{frames}", _source(frames)))
+        con.execute(sql.replace("{trials}", _source(trials)))
+        for view, files in (("frames", frames), ("muscle_means", muscles)):
+            if files:  # a script that reads no frames need not name them
+                con.execute(f"CREATE OR REPLACE VIEW {view} AS SELECT * FROM "
+                            f"read_parquet({_source(files)}, hive_partitioning = true, union_by_name = true)")
     except duckdb.Error as e:
         raise HbcError(f"cannot read the study's Parquet files: {str(e).splitlines()[0]}") from None
     return con
@@ -33,13 +38,13 @@ def create_views(con: duckdb.DuckDBPyConnection, trials, frames) -> duckdb.DuckD
 REBUILD = "rm {path} && snakemake --cores 2"
 
 
-def connect(trials, frames, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
+def connect(trials, frames, muscles=None, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
     """A connection with the views over these files (lists of paths, whose page checksums are
     verified first, once per version of each file: records.verify_parquet; or globs)."""
-    for files in (trials, frames):
-        if not isinstance(files, (str, Path)):
+    for files in (trials, frames, muscles):
+        if files and not isinstance(files, (str, Path)):
             verify_parquet(files, REBUILD, remember=True)
-    return create_views(duckdb.connect(database), trials, frames)
+    return create_views(duckdb.connect(database), trials, frames, muscles)
 
 
 def connect_results(results: str | Path = "results") -> duckdb.DuckDBPyConnection:
@@ -49,7 +54,9 @@ def connect_results(results: str | Path = "results") -> duckdb.DuckDBPyConnectio
         if not any((results / kind).glob("**/*.parquet")):
             raise HbcError(f"no {kind} shards under {results / kind} (run the workflow first: snakemake --cores 2)")
     results = results.resolve()
-    con = connect(str(results / "trials" / "**" / "*.parquet"), str(results / "frames" / "**" / "*.parquet"))
+    muscles = results / "muscles"
+    con = connect(str(results / "trials" / "**" / "*.parquet"), str(results / "frames" / "**" / "*.parquet"),
+                  str(muscles / "**" / "*.parquet") if any(muscles.glob("**/*.parquet")) else None)
     claims = results / "tables" / "claims.csv"
     if claims.is_file():  # the claims table, once the workflow has written it
         con.execute(f"CREATE VIEW claims AS SELECT * FROM read_csv({_source(claims)}, header = true)")
@@ -107,7 +114,7 @@ def query(sql: str, results: str | Path = "results"):
         raise HbcError(f"query failed: {str(e).splitlines()[0]}") from None
 
 
-def write_database(path: str | Path, trials, frames) -> None:
+def write_database(path: str | Path, trials, frames, muscles=None) -> None:
     """A DuckDB file holding the views; their globs are relative to the folder the workflow
     runs in (the repository root), so new shards show up without rebuilding it."""
     import os
@@ -120,8 +127,9 @@ def write_database(path: str | Path, trials, frames) -> None:
     def write(tmp):
         os.unlink(tmp)  # duckdb creates its own file
         con = duckdb.connect(tmp)
-        create_views(con, str(rel / "trials" / "**" / "*.parquet"), str(rel / "frames" / "**" / "*.parquet"))
+        create_views(con, str(rel / "trials" / "**" / "*.parquet"), str(rel / "frames" / "**" / "*.parquet"),
+                     str(rel / "muscles" / "**" / "*.parquet") if muscles else None)
         con.close()
 
-    connect(trials, frames).close()  # the given shards must be readable
+    connect(trials, frames, muscles).close()  # the given shards must be readable
     atomic_write(path, write)

@@ -86,6 +86,12 @@ def analysis_runtime_minutes(study_sim_seconds: float) -> int:
     return 1 + math.ceil(SAFETY * ANALYSIS_CPU_S_PER_SIM_S * study_sim_seconds / 60)
 
 
+# muscle_means (one shard): the shard's Arrow frames and two float64 (frames, muscles) arrays
+def muscle_means_memory_mb(model_name: str, shard_sim_seconds: float) -> int:
+    mb = SAFETY * (ANALYSIS_BASE_MEM_MB + 3 * reference(model_name).frames_mb_per_sim_s * shard_sim_seconds)
+    return int(100 * math.ceil(mb / 100))
+
+
 # measured: 809 MB for the default study's three pictures (a model and a GL context each)
 def render_memory_mb(model_name: str, study_sim_seconds: float, trial_sim_seconds: float) -> int:
     return analysis_memory_mb(study_sim_seconds) + memory_mb(model_name, trial_sim_seconds)

@@ -8,6 +8,7 @@ import polars as pl
 
 from . import analysis, claims, database
 from .profile import load_profile_file
+from .muscle_means import muscle_groups
 from .records import file_metadata
 
 
@@ -32,11 +33,11 @@ def claims_table(i, p) -> pl.DataFrame:
     """i, p: the claims rule's input and params (attribute access: trials, frames, the SQL
     files, the figure tables; reference, injured, duration, settle, mass, bin, controllers,
     limit, exo, model)."""
-    con = database.connect(i.trials, i.frames)
+    con = database.connect(i.trials, i.frames, i.muscles)
     events = con.sql("SELECT condition, seed, trial_id, outcome, standing_time FROM events").pl()
     profile = load_profile_file(p.model)
     forward = file_metadata(i.frames[0])["forward"]
-    muscles = file_metadata(i.frames[0])["muscles"]
+    muscles = file_metadata(i.muscles[0])["muscles"]
     rows = []
 
     # 1. standing rate of the reference (healthy) condition
@@ -51,14 +52,14 @@ def claims_table(i, p) -> pl.DataFrame:
             rows.append(claims.longer_than_baseline(hbc, by_seed(base, name, "standing_time"), name, p.limit, 20 + k))
 
     # 3. EMG: soleus bound and shares, over the reference condition's standing trials
-    cols, within = analysis.muscle_selection(muscles, profile["muscles"],
-                                             {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
-    emg_rows = database.run_sql_file(con, i.muscles_sql, {"columns": cols, "settle": p.settle, "conditions": [p.reference]})
-    per_trial = claims.per_trial_rms_pct(emg_rows, within)
+    groups = muscle_groups(muscles, profile["muscles"], {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
+    emg_rows = database.run_sql_file(con, i.muscles_sql, {"period": "standing", "muscles": sum(groups.values(), []),
+                                                          "conditions": [p.reference], "stood_only": True})
+    per_trial = claims.per_trial_rms_pct(emg_rows, groups)
     reference = pl.read_csv(i.emg_reference)
     bound = reference.filter((pl.col("muscle") == "soleus") & (pl.col("quantity") == "activation_upper_bound"))["value"][0]
     shares_ref = {r["muscle"]: r["value"] for r in reference.filter(pl.col("quantity") == "share_of_summed_emg").iter_rows(named=True)}
-    mean_rms = {m: float(np.mean([t[m] for t in per_trial.values()])) for m in within} if per_trial else {}
+    mean_rms = {m: float(np.mean([t[m] for t in per_trial.values()])) for m in groups} if per_trial else {}
     sim_shares = analysis.share_of_sum(mean_rms) if mean_rms else {}
     rows += claims.emg_consistency([t["soleus"] for t in per_trial.values() if "soleus" in t], sim_shares, shares_ref, bound)
 

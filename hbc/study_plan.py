@@ -54,6 +54,10 @@ class StudyPlan:
     def study_records(self, wildcards=None) -> dict:
         return {"trials": self.shard_files("trials"), "frames": self.shard_files("frames")}
 
+    def muscle_records(self, wildcards=None, conditions=None) -> dict:
+        """The trials and the per-trial muscle means (rule muscle_means) of the study."""
+        return {"trials": self.shard_files("trials", conditions), "muscles": self.shard_files("muscles", conditions)}
+
     def shard_seeds(self, wildcards) -> list[int]:
         return self.shards[(wildcards.condition, int(wildcards.shard))]["seeds"]
 
@@ -106,7 +110,7 @@ class StudyPlan:
         return [f"results/baselines/{c}.parquet" for c in self.baselines.get("controllers", [])]
 
     def claims_inputs(self, wildcards=None) -> dict:
-        inputs = self.study_records()
+        inputs = {**self.study_records(), "muscles": self.shard_files("muscles")}
         if self.baselines:
             inputs["baselines"] = self.baseline_files()
         if self.exo:
@@ -164,6 +168,10 @@ class StudyPlan:
     def tuning_mem_mb(self, wildcards, attempt) -> int:
         held = self.exo["tuning"]["duration"] * self.tuning_parallel()
         return attempt * resources.memory_mb(self.model_name, held, processes=1 + self.tuning_parallel())
+
+    def muscle_means_mem_mb(self, wildcards, attempt) -> int:
+        sim = len(self.shard_seeds(wildcards)) * self.config["duration"]
+        return attempt * resources.muscle_means_memory_mb(self.model_name, sim)
 
     def analysis_mem_mb(self, wildcards, attempt) -> int:
         return attempt * resources.analysis_memory_mb(self.study_sim_seconds())

@@ -64,28 +64,6 @@ def test_highest_density_region_of_two_clusters_leaves_the_gap_out():
     assert r["extent"][0] > 45
 
 
-def test_muscle_selection_positions():
-    groups = {"rf": {"left": ["a_l"], "right": ["a_r"]}, "sol": {"left": ["s_l"], "right": ["s_r"]}}
-    cols, within = analysis.muscle_selection(["x", "a_r", "s_l", "a_l", "s_r"], groups,
-                                             {"left": [("rf", "left")], "both": [("sol", "left"), ("sol", "right")]})
-    assert cols == [4, 3, 5]  # 1-based: a_l, s_l, s_r
-    assert within == {"left": [0], "both": [1, 2]}
-    with pytest.raises(KeyError, match="a_l"):
-        analysis.muscle_selection(["a_r"], groups, {"left": [("rf", "left")]})
-
-
-def test_emg_summary_rms_and_share():
-    import polars as pl
-
-    act = [[0.1, 0.3, 0.0]] * 4 + [[0.1, -0.3, 0.0]] * 4  # rms 0.1, 0.3 and 0 (sign does not matter)
-    df = pl.DataFrame({"condition": ["h"] * 8, "trial_id": ["t1"] * 4 + ["t2"] * 4, "activation": act})
-    rows = {r["muscle"]: r for r in analysis.emg_summary(df, {"ta": [0], "sol": [1, 2]})}
-    assert rows["ta"]["rms_activation_pct"] == pytest.approx(10.0)
-    assert rows["sol"]["rms_activation_pct"] == pytest.approx(15.0)  # mean over sides of 30 and 0
-    assert rows["ta"]["share_pct"] == pytest.approx(40.0)
-    assert rows["ta"]["trials"] == 2
-
-
 def _pair(off, t_off, on, t_on):
     return {"outcome_without": off, "standing_without": t_off, "outcome_with": on, "standing_with": t_on}
 

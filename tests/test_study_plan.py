@@ -87,7 +87,10 @@ def test_the_plan_of_the_tiny_study():
     assert plan.exo_gains_input(w) == {}
     assert plan.reference == "healthy" and plan.injured == ["injured"] and "exo_off" not in plan.quiet
     assert plan.push_test_conditions() == ["exo_off", "exo_on"]
-    assert set(plan.claims_inputs()) == {"trials", "frames", "baselines", "glutei"}
+    assert set(plan.claims_inputs()) == {"trials", "frames", "muscles", "baselines", "glutei"}
+    # the muscle figures read each shard's muscle_means table and the trials, not the frames
+    assert plan.muscle_records() == {"trials": plan.shard_files("trials"), "muscles": plan.shard_files("muscles")}
+    assert plan.muscle_means_mem_mb(w, 1) == resources.muscle_means_memory_mb("myofullbody", config["duration"])
     # every render pick's query is a file of workflow/sql, and the rule reads it
     assert set(plan.render_picks) == {"fall", "injured", "exo"}
     assert all((ROOT / p["sql"]).is_file() for p in plan.render_picks.values())

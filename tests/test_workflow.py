@@ -16,12 +16,13 @@ import yaml
 from replay import force_mismatch
 from workflow_util import ROOT, SNAKEMAKE, snakemake
 
+from hbc.records import file_metadata
 from hbc.study import trial_seed
 
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
            "push_success", "push_glutei", "standing_duration", "sac_training"]
 ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders", "claims",
-                  "rectus_femoris", "emg"}
+                  "rectus_femoris", "emg", "muscle_means"}
 
 
 def planned_jobs(workdir) -> list[tuple[str, dict]]:
@@ -108,6 +109,9 @@ def test_database_and_query(study):
     try:
         n = con.execute("SELECT count(*) FROM events").fetchone()[0]
         assert n == con.execute("SELECT count(DISTINCT trial_id) FROM frames").fetchone()[0] == 5
+        # muscle_means: every trial, both periods, every recorded muscle
+        muscles = len(file_metadata(next((study / "results/frames").rglob("*.parquet")))["muscles"])
+        assert con.execute("SELECT count(DISTINCT trial_id), count(*) FROM muscle_means").fetchone() == (5, 5 * 2 * muscles)
     finally:
         os.chdir(cwd)
     r = subprocess.run([sys.executable, "-m", "hbc", "query", "--csv", "--results", str(study / "results"),
@@ -250,6 +254,7 @@ def test_editing_one_condition_reruns_only_its_shards(study):
         jobs = planned_jobs(study)
     shards = [w for rule, w in jobs if rule == "simulate_shard"]
     assert shards == [{"condition": "injured", "shard": "0"}]
+    assert [w for rule, w in jobs if rule == "muscle_means"] == shards  # its muscle table, no other
     assert {rule for rule, _ in jobs} == ANALYSIS_RULES | {"simulate_shard"}
 
 

@@ -1,9 +1,7 @@
--- The study's views over its Parquet shards ({trials} and {frames} are file lists or globs).
+-- The study's views over its trial shards ({trials}: a file list or a glob); hbc/database.py
+-- adds `frames` and `muscle_means` over theirs the same way.
 CREATE OR REPLACE VIEW trials AS
 SELECT * FROM read_parquet({trials}, hive_partitioning = true, union_by_name = true);
-
-CREATE OR REPLACE VIEW frames AS
-SELECT * FROM read_parquet({frames}, hive_partitioning = true, union_by_name = true);
 
 -- One row per trial: what the trial was (quiet standing or pushed), the fall onset (CoM
 -- leaves the live support polygon), the contact event (peak body-ground force of a non-foot

@@ -2,7 +2,7 @@ rule claims:
     input:
         unpack(PLAN.claims_inputs),
         com_sql="workflow/sql/standing_com.sql",
-        muscles_sql="workflow/sql/standing_muscles.sql",
+        muscles_sql="workflow/sql/muscle_means.sql",
         pairs_sql="workflow/sql/push_pairs.sql",
         rectus_femoris="results/figures/rectus_femoris.csv",
         contact_sites="results/figures/contact_sites.csv",

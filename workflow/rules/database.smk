@@ -1,6 +1,7 @@
 rule database:
     input:
         unpack(PLAN.study_records),
+        muscles=PLAN.shard_files("muscles"),
     output:
         "results/hbc.duckdb",
     log:

@@ -52,8 +52,8 @@ rule exo_bo_figure:
 rule push_test:
     input:
         trials=PLAN.push_test_files("trials"),
-        frames=PLAN.push_test_files("frames"),
-        muscles_sql="workflow/sql/push_muscles.sql",
+        muscles=PLAN.push_test_files("muscles"),
+        muscles_sql="workflow/sql/muscle_means.sql",
         outcomes_sql="workflow/sql/push_outcomes.sql",
         pairs_sql="workflow/sql/push_pairs.sql",
     output:
@@ -86,6 +86,5 @@ rule push_test:
         without=EXO["push_test"]["without"],
         with_exo=EXO["push_test"]["with"],
         model=config["model"],
-        settle=ANALYSIS["settle_time"],
     script:
         "../scripts/push_test.py"

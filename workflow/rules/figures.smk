@@ -93,8 +93,8 @@ rule contact_sites:
 
 rule rectus_femoris:
     input:
-        unpack(PLAN.study_records),
-        sql="workflow/sql/standing_muscles.sql",
+        unpack(PLAN.muscle_records),
+        sql="workflow/sql/muscle_means.sql",
     output:
         png=report(
             "results/figures/rectus_femoris.png",
@@ -114,7 +114,6 @@ rule rectus_femoris:
         runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("rectus_femoris.py"),
-        settle=ANALYSIS["settle_time"],
         conditions=PLAN.quiet,
         model=config["model"],
     script:
@@ -123,8 +122,8 @@ rule rectus_femoris:
 
 rule emg:
     input:
-        unpack(PLAN.study_records),
-        sql="workflow/sql/standing_muscles.sql",
+        unpack(PLAN.muscle_records),
+        sql="workflow/sql/muscle_means.sql",
         reference="data/reference/emg_quiet_standing.csv",
     output:
         png=report(
@@ -145,7 +144,6 @@ rule emg:
         runtime=PLAN.analysis_runtime,
     params:
         code=hbc_code("emg.py"),
-        settle=ANALYSIS["settle_time"],
         conditions=PLAN.quiet,
         model=config["model"],
     script:

@@ -3,6 +3,7 @@
 import polars as pl
 
 from hbc import analysis, database, figures
+from hbc.muscle_means import muscle_groups
 from hbc.profile import load_profile_file
 from hbc.records import file_metadata, write_dataframe
 from hbc.workflow_script import job_of
@@ -11,12 +12,12 @@ snakemake = job_of(globals())
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params
 profile = load_profile_file(p.model)
-muscles = file_metadata(i.frames[0])["muscles"]
-wanted = {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]}
-cols, within = analysis.muscle_selection(muscles, profile["muscles"], wanted)
-con = database.connect(i.trials, i.frames)
-rows = database.run_sql_file(con, i.sql, {"columns": cols, "settle": p.settle, "conditions": list(p.conditions)})
-summary = analysis.emg_summary(rows, within)
+groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], profile["muscles"],
+                       {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
+con = database.connect(i.trials, [], i.muscles)
+rows = database.run_sql_file(con, i.sql, {"period": "standing", "muscles": sum(groups.values(), []),
+                                          "conditions": list(p.conditions), "stood_only": True})
+summary = analysis.emg_summary(rows, groups)
 reference = pl.read_csv(i.reference).to_dicts()
 write_dataframe(o.data, pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}))
 figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), o.png, o.pdf)

@@ -3,6 +3,7 @@
 import polars as pl
 
 from hbc import analysis, database, figures
+from hbc.muscle_means import group_means, muscle_groups
 from hbc.profile import load_profile_file
 from hbc.records import file_metadata, write_dataframe
 from hbc.workflow_script import job_of
@@ -11,7 +12,7 @@ snakemake = job_of(globals())
 
 i, o, p = snakemake.input, snakemake.output, snakemake.params
 names = {"without": p.without, "with_exo": p.with_exo}
-con = database.connect(i.trials, i.frames)
+con = database.connect(i.trials, [], i.muscles)
 outcomes = database.run_sql_file(con, i.outcomes_sql, names).to_dicts()
 success = analysis.success_rates(outcomes, p.without)
 write_dataframe(o.success, pl.DataFrame(success))
@@ -20,12 +21,11 @@ paired = analysis.paired_outcomes(pairs)
 write_dataframe(o.paired, pl.DataFrame([paired]))
 figures.save(figures.push_success(success, pairs, paired), o.success_png, o.success_pdf)
 
-profile = load_profile_file(p.model)
 glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]
-cols, within = analysis.muscle_selection(
-    file_metadata(i.frames[0])["muscles"], profile["muscles"], {g: [(g, "left"), (g, "right")] for g in glutei}
-)
-rows = database.run_sql_file(con, i.muscles_sql, {**names, "columns": cols, "settle": p.settle})
-table = analysis.per_trial_muscle_means(rows, within, "activation")
+groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
+                       {g: [(g, "left"), (g, "right")] for g in glutei})
+rows = database.run_sql_file(con, i.muscles_sql, {"period": "before_fall", "muscles": sum(groups.values(), []),
+                                                  "conditions": [p.without, p.with_exo], "stood_only": False})
+table = group_means(rows, groups, "mean_activation")
 write_dataframe(o.glutei, pl.DataFrame(table, schema_overrides={"mean": pl.Float64}))
 figures.save(figures.muscle_activation_bars(table, [p.without, p.with_exo], glutei), o.glutei_png, o.glutei_pdf)
