@@ -18,7 +18,10 @@ from .errors import ConfigError
 @dataclass(frozen=True)
 class ControllerConfig:
     kp: float = 3000.0  # N per unit of length error normalised by the muscle's length range
-    kd: float = 600.0  # N per (length range / s)
+    kd: float = 600.0  # N per (length range / s); N per (m/s) where kd_per_length_range is false
+    # f = min(0, (kp·(l* − l) − kd·l̇)/l_range) (true), or the paper's Eq. (kd term not
+    # divided): f = min(0, kp·(l* − l)/l_range − kd·l̇) (false)
+    kd_per_length_range: bool = True
     # the controller inverts the muscles as the condition left them (true), or as they were
     # before it weakened them (false: the body under-delivers and the planner must make up
     # for it through its rollouts)
@@ -26,6 +29,7 @@ class ControllerConfig:
 
 
 REPLAN = ("every_execution", "on_deviation")
+EXECUTE = ("mean", "sample")
 ROLLOUT_ARMS = ("moving", "welded")
 
 
@@ -41,6 +45,12 @@ class PlannerConfig:
     sigma_scale: float = 1.0  # multiplies the profile's per-joint sampling spread
     sigma_min: float = 0.1  # spread floor, as a fraction of the initial spread
     warm_start: bool = True
+    # the target executed until the next plan: the plan's mean ("mean"), or a draw
+    # z* ~ N(μ, σ) within the bounds, as the paper's Algorithm 1 writes it ("sample")
+    execute: str = "mean"
+    # the next plan starts from this plan's σ (the paper's Eq. 4 carried over; with warm_start),
+    # or from the profile's σ0 every time (false)
+    carry_sigma: bool = False
     include_mean: bool = True  # particle 0 rolls out the current mean
     threads: int = 0  # rollout threads; 0 = all CPUs
     # when to plan again: "every_execution" (the paper: every t_e), or "on_deviation": every
@@ -107,6 +117,7 @@ class HbcConfig:
             (0 <= p.sigma_min <= 1, "planner.sigma_min", "must be in [0, 1]", p.sigma_min),
             (p.threads >= 0, "planner.threads", "must be >= 0", p.threads),
             (p.replan in REPLAN, "planner.replan", f"must be one of {', '.join(REPLAN)}", p.replan),
+            (p.execute in EXECUTE, "planner.execute", f"must be {' or '.join(EXECUTE)}", p.execute),
             (p.rollout_arms in ROLLOUT_ARMS, "planner.rollout_arms", f"must be {' or '.join(ROLLOUT_ARMS)}",
              p.rollout_arms),
             (p.replan_tolerance > 0, "planner.replan_tolerance", "must be > 0", p.replan_tolerance),

@@ -22,9 +22,13 @@ class LowLevelController:
         self.span = self.params.length_span
 
     def desired_force(self, target_length, length, velocity) -> np.ndarray:
-        """f = min(0, kp·(l* − l)/l_range − kd·l̇/l_range): muscles only pull."""
+        """f = min(0, kp·(l* − l)/l_range − kd·l̇/l_range), or with kd·l̇ not divided (the
+        paper's form, kd_per_length_range false): muscles only pull."""
         c = self.config
-        f = (c.kp * (target_length - length) - c.kd * velocity) / self.span
+        if c.kd_per_length_range:
+            f = (c.kp * (target_length - length) - c.kd * velocity) / self.span
+        else:
+            f = c.kp * (target_length - length) / self.span - c.kd * velocity
         return np.minimum(f, 0.0)
 
     def demanded_activation(self, target_length, length, velocity) -> np.ndarray:

@@ -157,13 +157,14 @@ class HBC(MuscleLengthTracking):
             return self.rollouts.costs(self.state, self.lengths_at(z[:, :self.nz])[:, columns],
                                        exo_targets=self.exo_targets(z), com_trace=self.trace)
 
-        warm = self.config.planner.warm_start
-        result = self.planner.optimise(score, self.mean, self.sigma if warm else None)
-        if warm:
-            self.mean, self.sigma = result.mean, None
+        p = self.config.planner
+        result = self.planner.optimise(score, self.mean, self.sigma if p.warm_start else None)
+        if p.warm_start:
+            self.mean, self.sigma = result.mean, (result.sigma if p.carry_sigma else None)
+        executed = result.mean if p.execute == "mean" else self.planner.draw(result.mean, result.sigma)
         self.plan_cost = result.best_cost
-        self.target_length = self.lengths_at(result.mean[None, :self.nz])[0]
-        self.exo_target = self.exo_targets(result.mean[None])
+        self.target_length = self.lengths_at(executed[None, :self.nz])[0]
+        self.exo_target = self.exo_targets(executed[None])
         self.plans += 1
         self.planned_at = data.time
         if self.on_deviation:

@@ -35,6 +35,10 @@ class MPPI:
             z[0] = mean
         return np.clip(z, self.lower, self.upper)
 
+    def draw(self, mean: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+        """One target z* ~ N(μ, σ) within the bounds (Algorithm 1, line 10)."""
+        return np.clip(mean + sigma * self.rng.standard_normal(len(mean)), self.lower, self.upper)
+
     def update(self, z: np.ndarray, costs: np.ndarray):
         k = self.config.top_k
         finite = np.where(np.isfinite(costs), costs, np.inf)

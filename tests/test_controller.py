@@ -99,3 +99,37 @@ def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscl
     assert rows[True]["weakened_saturation"] > 0.5
     assert rows[False]["weakened_saturation"] < 0.05
     assert rows[True]["trial_id"] == rows[False]["trial_id"]
+
+
+def test_the_papers_damping_term_is_not_divided_by_the_length_range():
+    model, profile, _ = build("myofullbody")
+    ours = LowLevelController(model, ControllerConfig(kp=100.0, kd=10.0), model.opt.timestep)
+    paper = LowLevelController(model, ControllerConfig(kp=100.0, kd=10.0, kd_per_length_range=False),
+                               model.opt.timestep)
+    n, span = ours.params.size, ours.span
+    length, target, velocity = np.full(n, 0.2), np.full(n, 0.19), np.full(n, 0.05)
+    np.testing.assert_allclose(ours.desired_force(target, length, velocity), (100 * -0.01 - 10 * 0.05) / span)
+    np.testing.assert_allclose(paper.desired_force(target, length, velocity), 100 * -0.01 / span - 10 * 0.05)
+
+
+@pytest.mark.parametrize("execute, carry", [("mean", False), ("sample", True)])
+def test_executed_target_and_carried_sigma(execute, carry):
+    from hbc import controllers
+    from hbc.trial import seeded_start
+
+    values = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1,
+                          "execute": execute, "carry_sigma": carry}}
+    setup = prepare("myofullbody", None, values)
+    hbc = controllers.make("hbc", setup)
+    rng = np.random.default_rng(3)
+    data = seeded_start(setup.model, setup.profile, rng, setup.kinematics)
+    hbc.reset(data, rng)
+    hbc.plan(data)
+    at_mean = hbc.lengths_at(hbc.mean[None, :hbc.nz])[0]
+    if execute == "mean":
+        np.testing.assert_array_equal(hbc.target_length, at_mean)
+        assert hbc.sigma is None  # every plan starts from sigma0
+    else:
+        assert not np.allclose(hbc.target_length, at_mean)  # a draw around the mean
+        assert hbc.sigma is not None and hbc.sigma.shape == hbc.sigma0.shape
+        assert not np.array_equal(hbc.sigma, hbc.sigma0 * setup.config.planner.sigma_scale)
