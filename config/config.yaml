@@ -68,7 +68,7 @@ exoskeleton:
 # seeded start states; a trial ends at the limit or 1 s after a fall. The paper's limit is
 # 60 s (config/paper.yaml), but one 60 s HBC trial that stands takes about 20 min on a core
 # here (1167 s measured), so the default study stops at 10 s. SAC (stable-baselines3) learns
-# on the muscle controls with reward −cost within `sac.timesteps` decisions (every 10 ms);
+# on the muscle controls with reward alive bonus − cost within `sac.timesteps` decisions (every 10 ms);
 # measured 25-50 ms a step here, so the default budget is a few minutes and far short of
 # learning to stand (config/paper.yaml: 10⁶ steps, 20 trials).
 baselines:

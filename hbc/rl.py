@@ -1,4 +1,6 @@
-"""The deep-RL baseline: SAC (stable-baselines3) on muscle controls, reward = −balance cost.
+"""The deep-RL baseline: SAC (stable-baselines3) on muscle controls, reward = alive bonus −
+balance cost per decision, the usual form for standing and locomotion tasks: with −cost alone
+every reward is negative and an episode ends at a fall, so falling at once pays best.
 
 The environment is the trial's: the same model, seeded start states and cost, gravity and
 contacts as loaded. An episode ends at a fall (a body other than the feet touches the ground,
@@ -35,6 +37,10 @@ class SacSettings:
     batch_size: int = 256
     learning_rate: float = 3e-4
     seed: int = 0
+    # per decision while the episode lasts; above a standing step's cost: under HBC, standing
+    # MyoFullBody trials' cost per step was 11-12 (median), 16-18 (95th percentile), at most
+    # 22.4 (docs/status.md), and a falling body's rises past 50 within 0.3 s
+    alive_bonus: float = 30.0
 
     @classmethod
     def from_spec(cls, spec: dict | None) -> "SacSettings":
@@ -47,8 +53,10 @@ class SacSettings:
         for k, v in spec.items():
             if k not in known:
                 raise ConfigError(f"unknown config key baselines.sac.{k} (known: {', '.join(sorted(known))})")
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or v <= 0 and k != "seed":
-                raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected a positive number")
+            zero_ok = k in ("seed", "alive_bonus")  # a bonus of 0: the reward −cost alone
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 or (v == 0 and not zero_ok):
+                raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected a "
+                                  f"{'non-negative' if zero_ok else 'positive'} number")
         ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed"}
         return cls(**{k: int(v) if k in ints else float(v) for k, v in spec.items()})
 
@@ -103,7 +111,7 @@ class BalanceEnv(gym.Env):
         obs = observation(m, d, self.profile)
         s = state_from_arrays(self.profile, d.xpos[None], d.xmat[None], d.subtree_com[None], d.qpos[None],
                               d.subtree_linvel[None, 0, :2])
-        reward = -float(self.cost(s)[0])
+        reward = self.settings.alive_bonus - float(self.cost(s)[0])
         terminated = fallen(m, d, self.profile, self.start_height)
         truncated = d.time >= self.settings.episode_seconds
         return obs, reward, terminated, truncated, {}

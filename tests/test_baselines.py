@@ -28,21 +28,28 @@ def test_a_tiny_sac_run_trains_and_evaluates(tmp_path):
     assert rows[0]["condition"] == "sac" and 0 < rows[0]["standing_time"] <= 0.1
 
 
-def test_env_rewards_minus_the_cost_and_ends_at_a_fall():
+def test_env_rewards_the_alive_bonus_minus_the_cost_and_ends_at_a_fall():
     env = BalanceEnv(prepare("myofullbody"), SacSettings(episode_seconds=3.0))
     obs, _ = env.reset(seed=1)
     assert obs.shape == env.observation_space.shape and env.action_space.shape == (416,)
-    total, steps, terminated = 0.0, 0, False
-    while not terminated and steps < 300:
+    rewards, terminated = [], False
+    while not terminated and len(rewards) < 300:
         obs, reward, terminated, truncated, _ = env.step(-env.action_space.high)  # all muscles off
-        assert reward <= 0
-        total += reward
-        steps += 1
-    assert terminated and steps < 150  # limp, it is on the ground within 1.5 s
+        rewards.append(reward)
+    assert terminated and len(rewards) < 150  # limp, it is on the ground within 1.5 s
+    # upright at first, a step earns more than it costs; falling, it costs more than the bonus
+    assert rewards[0] > 0 and rewards[-1] < 0
+    # the bonus is what separates the two: without it every step's reward is −cost
+    env = BalanceEnv(prepare("myofullbody"), SacSettings(episode_seconds=3.0, alive_bonus=0.0))
+    env.reset(seed=1)
+    assert env.step(-env.action_space.high)[1] == pytest.approx(rewards[0] - 30.0)
 
 
 def test_bad_sac_settings():
     with pytest.raises(ConfigError, match="baselines.sac.epochs"):
         SacSettings.from_spec({"epochs": 3})
+    with pytest.raises(ConfigError, match="baselines.sac.alive_bonus=-1.*non-negative"):
+        SacSettings.from_spec({"alive_bonus": -1})
+    assert SacSettings.from_spec({"alive_bonus": 0}).alive_bonus == 0.0
     with pytest.raises(ConfigError, match="unknown baseline controller 'ppo'"):
         evaluate("ppo", "myofullbody", None, [1], 0.1, None, "x.parquet")
