@@ -34,17 +34,18 @@ def test_tiny_study_on_slurm_equals_the_local_run(slurm, study, tmp_path):
                         *TEST_CLUSTER_ARGS], cwd=wd, capture_output=True, text=True, timeout=900)
     log = r.stdout + r.stderr
     assert r.returncode == 0, log[-4000:]
-    # every job went through SLURM: 5 shards, the tuning, SAC's training, 4 baseline
-    # evaluations and one job for the analysis group
+    # every job went through SLURM: 5 shards (each with its muscle_means table, the group
+    # shard), the tuning, SAC's training, 4 baseline evaluations and one job for the analysis group
     submitted = re.findall(r"has been submitted with SLURM jobid (\d+)", log)
     assert len(submitted) == 12, log[-4000:]
     assert len(re.findall(r"Group job analysis", log)) == 1
+    assert len(re.findall(r"Group job shard", log)) == 5
     jobs = subprocess.run(["squeue", "-h", "--states=all", "-o", "%i %T"], capture_output=True, text=True).stdout
     states = dict(line.split() for line in jobs.splitlines())
     assert all(states.get(j) == "COMPLETED" for j in submitted), jobs
 
     local = sorted((study / "results").glob("*/condition=*/shard-*.parquet"))
-    assert len(local) == 10
+    assert len(local) == 15  # trials, frames and muscle means of 5 shards
     for f in local:
         assert_same_records(f, wd / f.relative_to(study))
     assert_same_records(study / "results/exo/bo_history.parquet", wd / "results/exo/bo_history.parquet")
