@@ -45,6 +45,36 @@ def _smooth(counts: np.ndarray, sigma_bins: float) -> np.ndarray:
     return np.apply_along_axis(np.convolve, 1, out, k, mode="same")
 
 
+def grid_edges(points: np.ndarray, bin_size: float, smooth_bins: float = 1.0) -> list[np.ndarray]:
+    """The balance region's grid over these points: cells on multiples of bin_size, padded
+    beyond the points by more than the smoothing kernel reaches, so that a grid over more
+    points holds the same cells and gives the same region."""
+    pad = (int(np.ceil(3 * smooth_bins)) + 1) * bin_size
+    lo = np.floor(points.min(axis=0) / bin_size) * bin_size - pad
+    hi = np.ceil(points.max(axis=0) / bin_size) * bin_size + pad + bin_size / 2
+    return [np.arange(lo[i], hi[i], bin_size) for i in range(2)]
+
+
+def region_areas(counts: np.ndarray, mass: float, bin_size: float, smooth_bins: float = 1.0) -> np.ndarray:
+    """The area of highest_density_region() for each of a batch of histograms (b, nx, ny) on
+    one grid, at once (the balance-region bootstrap)."""
+    from scipy.ndimage import convolve1d
+
+    density = counts.astype(float)
+    if smooth_bins > 0:
+        r = int(np.ceil(3 * smooth_bins))
+        k = np.exp(-0.5 * (np.arange(-r, r + 1) / smooth_bins) ** 2)
+        k /= k.sum()
+        density = convolve1d(convolve1d(density, k, axis=1, mode="constant"), k, axis=2, mode="constant")
+    flat = density.reshape(len(density), -1)
+    flat = flat / flat.sum(axis=1, keepdims=True)
+    ordered = -np.sort(-flat, axis=1)
+    cum = np.cumsum(ordered, axis=1)
+    n_cells = np.minimum((cum < mass).sum(axis=1), flat.shape[1] - 1) + 1
+    level = ordered[np.arange(len(flat)), n_cells - 1]
+    return (flat >= level[:, None]).sum(axis=1) * bin_size ** 2
+
+
 def highest_density_region(points: np.ndarray, mass: float = 0.5, bin_size: float = 0.002,
                            smooth_bins: float = 1.0) -> dict:
     """The smallest set of grid cells that holds `mass` of the density, cells taken densest
@@ -57,10 +87,7 @@ def highest_density_region(points: np.ndarray, mass: float = 0.5, bin_size: floa
     pts = np.asarray(points, float).reshape(-1, 2)
     if len(pts) == 0:
         raise ValueError("no points for a balance region")
-    pad = (int(np.ceil(3 * smooth_bins)) + 1) * bin_size
-    lo = np.floor(pts.min(axis=0) / bin_size) * bin_size - pad
-    hi = np.ceil(pts.max(axis=0) / bin_size) * bin_size + pad + bin_size / 2
-    edges = [np.arange(lo[i], hi[i], bin_size) for i in range(2)]
+    edges = grid_edges(pts, bin_size, smooth_bins)
     counts, _, _ = np.histogram2d(pts[:, 0], pts[:, 1], bins=edges)
     density = _smooth(counts, smooth_bins)
     density /= density.sum()

@@ -14,7 +14,8 @@ import math
 import numpy as np
 from scipy import stats
 
-from .analysis import highest_density_region, to_body_frame, wilson
+from . import analysis
+from .analysis import to_body_frame, wilson
 from .muscle_means import group_means
 
 B = 2000  # bootstrap resamples
@@ -184,25 +185,54 @@ def sway_halves(com_mm: np.ndarray) -> tuple[float, float]:
     return tuple(float(np.linalg.norm(h - h.mean(axis=0), axis=1).std()) for h in halves)
 
 
+def _trial_histograms(trials: list[np.ndarray], edges) -> "sparse.csr_matrix":
+    """(trials, cells): each trial's CoM histogram on one grid (np.histogram2d's bins)."""
+    from scipy import sparse
+
+    pts = np.concatenate(trials)
+    trial = np.repeat(np.arange(len(trials)), [len(t) for t in trials])
+    shape = (len(edges[0]) - 1, len(edges[1]) - 1)
+    ix, iy = (np.clip(np.searchsorted(e, pts[:, k], side="right") - 1, 0, n - 1)
+              for k, (e, n) in enumerate(zip(edges, shape)))
+    return sparse.csr_matrix((np.ones(len(pts)), (trial, ix * shape[1] + iy)), shape=(len(trials), shape[0] * shape[1]))
+
+
 def balance_region_ratio(healthy: list[np.ndarray], injured: list[np.ndarray], mass: float, bin_mm: float,
                          paired: bool, names: tuple[str, str] = ("injured", "healthy")) -> dict:
     """Claim 5: the balance region shrinks with the injury: area ratio injured/healthy, with a
-    bootstrap over trials (pairs when the two conditions share seeds)."""
-    def area(trials):
-        return highest_density_region(np.concatenate(trials), mass, bin_mm)["area"] if trials else float("nan")
+    bootstrap over trials (pairs when the two conditions share seeds). Every trial is binned
+    once on one grid; a resample's histogram is its trials' histograms summed (a product with
+    the resample's multiplicities), so the bootstrap costs no more at 4,000 trials than at 40."""
+    resamples = min(B, 400)
+    if not healthy or not injured:
+        area_h = area_i = ratio = float("nan")
+        logb = np.array([])
+    else:
+        edges = analysis.grid_edges(np.concatenate(healthy + injured), bin_mm)
+        shape = (len(edges[0]) - 1, len(edges[1]) - 1)
+        hist = {"h": _trial_histograms(healthy, edges), "i": _trial_histograms(injured, edges)}
+        rng = _rng(5)
+        picks = {"h": [], "i": []}
+        for _ in range(resamples):  # drawn in this order so that a seed gives the same resamples
+            if paired:
+                k = rng.integers(0, len(healthy), len(healthy))
+                picks["h"].append(k), picks["i"].append(k)
+            else:
+                picks["h"].append(rng.integers(0, len(healthy), len(healthy)))
+                picks["i"].append(rng.integers(0, len(injured), len(injured)))
 
-    ratio = area(injured) / area(healthy)
-    rng = _rng(5)
-    boots = []
-    for _ in range(min(B, 400)):  # each resample bins every frame again
-        if paired:
-            k = rng.integers(0, len(healthy), len(healthy))
-            h, i = [healthy[j] for j in k], [injured[j] for j in k]
-        else:
-            h = [healthy[j] for j in rng.integers(0, len(healthy), len(healthy))]
-            i = [injured[j] for j in rng.integers(0, len(injured), len(injured))]
-        boots.append(area(i) / area(h))
-    logb = np.log(np.asarray(boots))
+        def areas(group, weights):  # weights (b, trials) -> region area of each weighted sum
+            counts = (hist[group].T @ weights.T).T.reshape(len(weights), *shape)
+            return analysis.region_areas(counts, mass, bin_mm)
+
+        area_h, area_i = (float(areas(g, np.ones((1, hist[g].shape[0])))[0]) for g in ("h", "i"))
+        ratio = area_i / area_h
+        boots = []
+        for start in range(0, resamples, 50):  # 50 resampled histograms at a time
+            w = {g: np.stack([np.bincount(k, minlength=hist[g].shape[0]) for k in picks[g][start:start + 50]])
+                 .astype(float) for g in hist}
+            boots.append(areas("i", w["i"]) / areas("h", w["h"]))
+        logb = np.log(np.concatenate(boots))
     low, high = (float(np.exp(np.quantile(logb, q))) for q in (0.025, 0.975)) if len(healthy) > 1 and len(injured) > 1 \
         else (float("nan"), float("nan"))
     p = float(min(1.0, 2 * min((logb >= 0).mean(), (logb <= 0).mean()))) if len(logb) else float("nan")
@@ -212,7 +242,7 @@ def balance_region_ratio(healthy: list[np.ndarray], injured: list[np.ndarray], m
     if np.isfinite(se) and ratio > 0 and ratio != 1 and se > 0:
         need = int(math.ceil(n * ((Z_ALPHA + Z_POWER) * se / abs(math.log(ratio))) ** 2))
     return _row(5, "The balance region shrinks with left RF injury", f"area of the {mass:.0%} CoM density region",
-                f"{names[0]} / {names[1]}", value_a=area(injured), value_b=area(healthy), effect=ratio,
+                f"{names[0]} / {names[1]}", value_a=area_i, value_b=area_h, effect=ratio,
                 effect_kind="ratio",
                 ci_low=low, ci_high=high, test="bootstrap (two-sided)", p_value=p, n=n, paired=paired,
                 n_for_80_power=need, verdict=verdict(low, high, 1.0, -1, p), note="mm²; standing trials only")
