@@ -33,6 +33,11 @@ if config.get("exoskeleton"):
     include: "workflow/rules/exo.smk"
 
 
+if config.get("push_curve"):
+
+    include: "workflow/rules/push_curve.smk"
+
+
 rule all:
     default_target: True
     input:
@@ -46,4 +51,5 @@ rule all:
         rules.claims.output,
         rules.renders.output,
         exo_outputs(),
+        push_curve_outputs(),
         baseline_outputs(),

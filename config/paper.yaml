@@ -32,6 +32,23 @@ conditions:
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
     exo: optimised
 
+# Push-recovery curves (hbc/push_curve.py): one push at 1 s per trial at each of 5 impulses,
+# forward, backward and to the left, without and with the tuned exoskeleton, 40 seeds that
+# every level and both devices share: 1,200 trials. The levels are a first guess from
+# MyoFullBody (three 90 N, 0.2 s pushes felled about 3 in 4 trials; docs/status.md) and
+# are to be set from a measured curve on MS-Human-700.
+push_curve:
+  levels:
+    - {force: 40.0, duration: 0.2}
+    - {force: 70.0, duration: 0.2}
+    - {force: 100.0, duration: 0.2}
+    - {force: 130.0, duration: 0.2}
+    - {force: 160.0, duration: 0.2}
+  trials: 40
+  time: 1.0
+  directions: [forward, backward, left]
+  devices: [none, optimised]
+
 exoskeleton:
   device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
   bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}

@@ -14,6 +14,7 @@ dependencies:
   - polars>=2.0
   - matplotlib-base>=3.8
   - scipy>=1.10
+  - statsmodels>=0.14
   - pip:
       - mujoco==4.0.1
       - musclemimic-models==1.0.6

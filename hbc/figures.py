@@ -233,6 +233,44 @@ def push_success(rows: list[dict], pairs: list[dict], paired: dict):
     return fig
 
 
+def push_curves(rates: list[dict], fits: list[dict]):
+    """One panel per push direction: the share that stood at each level (Wilson 95 % bars)
+    against the impulse, per device, with the fitted logistic curve and its 50 % threshold
+    (rates: push_curve.level_rates rows; fits: push_curve.fit_curves rows)."""
+    from .push_curve import curve
+
+    directions = sorted({r["direction"] for r in rates})
+    fig, axes = plt.subplots(1, len(directions), figsize=(4.2 * len(directions), 3.6), squeeze=False)
+    label = {"none": "no device", "optimised": "exoskeleton"}
+    for ax, direction in zip(axes[0], directions):
+        here = [r for r in rates if r["direction"] == direction]
+        span = np.linspace(0, 1.1 * max(r["impulse"] for r in here), 200)
+        for i, device in enumerate(sorted({r["device"] for r in here})):
+            rs = [r for r in here if r["device"] == device]
+            x = np.array([r["impulse"] for r in rs]) * (1 + 0.01 * (i - 0.5))  # side by side
+            rate = np.array([r["rate"] for r in rs])
+            err = np.array([[r["rate"] - r["ci_low"], r["ci_high"] - r["rate"]] for r in rs]).T
+            colour = CONDITION_COLOURS[i % 6]
+            ax.errorbar(x, 100 * rate, yerr=100 * err, fmt="o", color=colour, capsize=3, label=label[device])
+            fit = [f for f in fits if f["direction"] == direction and f["device"] == device]
+            if fit and np.isfinite(fit[0]["threshold"]):
+                ax.plot(span, 100 * curve(fit[0], span), color=colour, lw=1.2)
+                ax.axvline(fit[0]["threshold"], color=colour, lw=0.8, ls=":")
+        shift = [f for f in fits if f["direction"] == direction and f["device"] == "shift"]
+        title = direction
+        if shift and np.isfinite(shift[0]["threshold"]):
+            s = shift[0]
+            title += (f"\nthreshold shift {s['threshold']:+.1f} N·s [{s['ci_low']:+.1f}, {s['ci_high']:+.1f}], "
+                      f"p = {s['p_value']:.2g}")
+        ax.set_title(title, fontsize=8)
+        ax.set_xlabel("push impulse (N·s)")
+        ax.set_ylim(-5, 105)
+    axes[0][0].set_ylabel("stood (%), 95 % Wilson CI")
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
 def muscle_activation_bars(table: list[dict], conditions: list[str], muscles: list[str]):
     """table rows: condition, trial_id, name (muscle group), mean activation. Mean ± SE over trials."""
     fig, ax = plt.subplots(figsize=(5.5, 3.6))

@@ -9,21 +9,28 @@ import numpy as np
 from .errors import ConfigError
 
 
+# a push's direction relative to the body's forward direction (the profile's `forward`)
+DIRECTIONS = {"forward": 0.0, "left": 0.5 * np.pi, "backward": np.pi, "right": -0.5 * np.pi}
+
+
 @dataclass(frozen=True)
 class Push:
-    """`force` newtons for `duration` seconds at each of `times`, in a horizontal direction
-    drawn from the trial's seed (its own stream: the rest of the trial is unchanged)."""
+    """`force` newtons for `duration` seconds at each of `times`, horizontal: in a direction
+    drawn from the trial's seed (its own stream: the rest of the trial is unchanged), or one
+    of DIRECTIONS relative to where the body faces."""
 
     times: tuple[float, ...]
     force: float
     duration: float
     body: str = "pelvis"  # a profile body key (pelvis, head) or a body name of the model
+    direction: str = "random"
 
     @classmethod
     def from_spec(cls, where: str, spec: dict) -> "Push":
-        unknown = set(spec) - {"times", "force", "duration", "body"}
+        known = ("times", "force", "duration", "body", "direction")
+        unknown = set(spec) - set(known)
         if unknown:
-            raise ConfigError(f"unknown config key {where}.{sorted(unknown)[0]} (known: times, force, duration, body)")
+            raise ConfigError(f"unknown config key {where}.{sorted(unknown)[0]} (known: {', '.join(known)})")
         try:
             times = tuple(float(t) for t in spec.get("times", []))
             force, duration = float(spec["force"]), float(spec["duration"])
@@ -31,17 +38,26 @@ class Push:
             raise ConfigError(f"bad config value {where}: needs times (list of s), force (N), duration (s): {e}") from None
         if not times or min(times) < 0 or force < 0 or duration <= 0:
             raise ConfigError(f"bad config value {where}: times must be >= 0 (at least one), force >= 0, duration > 0")
-        return cls(times, force, duration, str(spec.get("body", "pelvis")))
+        direction = str(spec.get("direction", "random"))
+        if direction != "random" and direction not in DIRECTIONS:
+            raise ConfigError(f"bad config value {where}.direction={direction!r}: must be random, "
+                              f"{', '.join(DIRECTIONS)}")
+        return cls(times, force, duration, str(spec.get("body", "pelvis")), direction)
 
     def to_dict(self) -> dict:
-        return {"times": list(self.times), "force": self.force, "duration": self.duration, "body": self.body}
+        d = {"times": list(self.times), "force": self.force, "duration": self.duration, "body": self.body}
+        return d if self.direction == "random" else {**d, "direction": self.direction}
 
-    def directions(self, seed: int) -> np.ndarray:
-        """Angle (rad, from world +x towards +y) of each push of a trial."""
+    def directions(self, seed: int, forward=(1.0, 0.0)) -> np.ndarray:
+        """Angle (rad, from world +x towards +y) of each push of a trial; forward: the
+        direction the body faces on the ground (the profile's `forward`)."""
+        if self.direction != "random":
+            facing = np.arctan2(forward[1], forward[0])
+            return np.full(len(self.times), facing + DIRECTIONS[self.direction])
         rng = np.random.default_rng([seed, 0x5057])
         return rng.uniform(0.0, 2 * np.pi, len(self.times))
 
-    def schedule(self, seed: int) -> list[tuple[float, float, np.ndarray]]:
+    def schedule(self, seed: int, forward=(1.0, 0.0)) -> list[tuple[float, float, np.ndarray]]:
         """(start, end, world force vector) of each push."""
         return [(t, t + self.duration, self.force * np.array([np.cos(a), np.sin(a), 0.0]))
-                for t, a in zip(self.times, self.directions(seed))]
+                for t, a in zip(self.times, self.directions(seed, forward))]

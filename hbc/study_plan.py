@@ -14,6 +14,7 @@ from . import job_resources as resources
 from .config import HbcConfig, effective_config, merged
 from .database import REBUILD
 from .records import check_footers
+from .push_curve import curve_levels, with_push_curve
 from .rl import SacSettings
 from .study import check_study, quiet_conditions, reference_condition, shard_plan, trial_seed
 
@@ -26,6 +27,7 @@ class StudyPlan:
     def __init__(self, config: dict, config_files=(), sql_dir: str | Path = "workflow/sql"):
         """Checks everything about the config that would fail only once its jobs run, and
         names any shard whose Parquet footer is damaged (HbcError, one line)."""
+        config = with_push_curve(config)  # the push_curve section's conditions, as any other
         self.config = config
         self.profile = check_study(config, config_files)  # the model's raw profile
         self.model_name = self.profile.get("name", config["model"])
@@ -101,6 +103,15 @@ class StudyPlan:
 
     def push_test_conditions(self) -> list[str]:
         return [self.exo["push_test"]["without"], self.exo["push_test"]["with"]] if self.exo else []
+
+    # --- push-recovery curves -----------------------------------------------------------
+    def push_curve_levels(self) -> str:
+        """Each curve condition's device, direction, level and impulse (JSON, for params)."""
+        return _json(curve_levels(self.config["push_curve"]) if self.config.get("push_curve") else [])
+
+    def push_curve_files(self) -> list[str]:
+        names = [r["condition"] for r in curve_levels(self.config["push_curve"])] if self.config.get("push_curve") else []
+        return self.shard_files("trials", names)
 
     # --- baselines and claims ------------------------------------------------------------
     def baseline_policy_input(self, wildcards) -> dict:

@@ -16,14 +16,15 @@ def trial_id(model: str, condition: str, seed: int) -> str:
     return f"{model}/{condition}/{seed}"
 
 
-def condition_changes(condition: Condition, applied: dict, seed: int) -> dict:
-    """What the condition changed in this trial: muscle factors applied, pushes given."""
+def condition_changes(condition: Condition, applied: dict, seed: int, forward=(1.0, 0.0)) -> dict:
+    """What the condition changed in this trial: muscle factors applied, pushes given (their
+    world directions, with the body facing `forward`)."""
     changes = {"muscle_force_scale": applied}
     if condition.exo:
         changes["exo"] = condition.exo.to_dict()
     if condition.push:
         changes["push"] = {**condition.push.to_dict(),
-                           "directions_deg": np.degrees(condition.push.directions(seed)).round(3).tolist()}
+                           "directions_deg": np.degrees(condition.push.directions(seed, forward)).round(3).tolist()}
     return changes
 
 
@@ -76,7 +77,7 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
     return {
         "trial_id": trial_id(profile.name, condition.name, seed), "model": profile.name,
         "condition": condition.name,
-        "condition_changes": json.dumps(condition_changes(condition, applied, seed), sort_keys=True),
+        "condition_changes": json.dumps(condition_changes(condition, applied, seed, profile.forward), sort_keys=True),
         "perturbation": "pushed" if condition.push else "quiet",
         "seed": seed, "duration": duration, **fall_measures(result, profile),
         "weakened_saturation": result.weakened_saturation,

@@ -120,7 +120,7 @@ def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: fl
     model, profile, config, push = setup.model, setup.profile, setup.config, setup.condition.push
     start_wall = time.perf_counter()
     rng = np.random.default_rng(seed)
-    pushes = push.schedule(seed) if push else []
+    pushes = push.schedule(seed, profile.forward) if push else []
     pushed = push_body(model, profile, push.body) if push else -1
     data = seeded_start(model, profile, rng, setup.kinematics)  # drawn before the planner samples
     controller.reset(data, rng)

@@ -33,7 +33,7 @@ def force_mismatch(trials_path, frames_path) -> dict:
         data = mujoco.MjData(model)
         muscles = np.flatnonzero(model.actuator_dyntype == mujoco.mjtDyn.mjDYN_MUSCLE)
         exo = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator_name(s)) for s in ("left", "right")]
-        pushes = condition.push.schedule(row["seed"]) if condition.push else []
+        pushes = condition.push.schedule(row["seed"], profile.forward) if condition.push else []
         pushed = push_body(model, profile, condition.push.body) if condition.push else -1
         for f in (f for f in frames if f["trial_id"] == row["trial_id"]):
             data.qpos[:], data.qvel[:] = f["qpos"], f["qvel"]

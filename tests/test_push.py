@@ -21,6 +21,23 @@ def test_schedule_is_reproducible_and_seeded():
     assert not np.allclose(p.directions(7), p.directions(8))
 
 
+def test_a_push_relative_to_the_body_points_where_it_says_whatever_the_seed():
+    facing = (0.0, -1.0)  # a body facing world −y
+    forward = Push.from_spec("p", {"times": [1], "force": 50, "duration": 0.1, "direction": "forward"})
+    for seed in (1, 2):
+        np.testing.assert_allclose(forward.schedule(seed, facing)[0][2], [0.0, -50.0, 0.0], atol=1e-9)
+    left = Push((1.0,), 50.0, 0.1, direction="left")  # the body's left, facing −y, is world +x
+    np.testing.assert_allclose(left.schedule(3, facing)[0][2], [50.0, 0.0, 0.0], atol=1e-9)
+    back = Push((1.0,), 50.0, 0.1, direction="backward")
+    np.testing.assert_allclose(back.schedule(3, facing)[0][2], [0.0, 50.0, 0.0], atol=1e-9)
+    # the recorded condition gives the world direction, and a random push records no direction key
+    c = Condition("pushed", {}, forward)
+    assert condition_changes(c, {}, 1, facing)["push"]["directions_deg"] == [-90.0]
+    assert "direction" not in Push((1.0,), 5.0, 0.1).to_dict()
+    with pytest.raises(ConfigError, match="p.direction='up'"):
+        Push.from_spec("p", {"times": [1], "force": 5, "duration": 0.1, "direction": "up"})
+
+
 def test_spec_errors_name_the_key():
     with pytest.raises(ConfigError, match="conditions.x.push"):
         Push.from_spec("conditions.x.push", {"times": [1], "force": -5, "duration": 0.1})

@@ -48,6 +48,10 @@ BAD = [
     ("exoskeleton: {tuning: {reference: {kp_e: 500}}}", "reference: outside the optimisation bounds"),
     ("baselines: {controllers: [hbc, ppo]}", "unknown controller in baselines.controllers 'ppo' (known: hbc,"),
     ("baselines: {sac: {epochs: 3}}", "unknown config key baselines.sac.epochs"),
+    ("push_curve: {levels: [{force: 9, duration: 0.01}, {force: 99, duration: 0.01}], trials: 1, time: 0.5}",
+     "conditions.curve_off_random_0.push: a push at 0.5 s, at or after the trial's end"),
+    ("push_curve: {levels: [{force: 9, duration: 0.01}, {force: 99, duration: 0.01}], trials: 1, time: 0.01, "
+     "body: wing}", "conditions.curve_off_random_0.push.body: the model has no body 'wing'"),
 ]
 
 
@@ -110,3 +114,19 @@ def test_reordered_keys_give_the_same_params():
     b = StudyPlan(tiny("settings: {planner: {top_k: 2, particles: 4}}"))
     w = SimpleNamespace(condition="healthy", shard="0")
     assert a.shard_settings(w) == b.shard_settings(w) and a.exo_tuning_params() == b.exo_tuning_params()
+
+
+def test_a_push_curve_section_plans_its_conditions_on_one_seed_key():
+    import json
+
+    config = read_yaml(ROOT / "config/tiny_curve.yaml", "study config")
+    validate(config, SCHEMA)
+    plan = StudyPlan(config)
+    names = ["curve_off_forward_0", "curve_off_forward_1", "curve_off_left_0", "curve_off_left_1"]
+    assert [c for c in plan.conditions if c.startswith("curve_")] == names
+    assert plan.push_curve_files() == [f"results/trials/condition={c}/shard-0.parquet" for c in names]
+    seeds = {c: plan.shard_seeds(SimpleNamespace(condition=c, shard="0")) for c in names}
+    assert len({tuple(s) for s in seeds.values()}) == 1  # every level and direction: the same seeds
+    levels = json.loads(plan.push_curve_levels())
+    assert [r["impulse"] for r in levels] == pytest.approx([1.0, 150.0, 1.0, 150.0])
+    assert "curve_off_left_0" not in plan.quiet  # pushed conditions stay out of quiet standing

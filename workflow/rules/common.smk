@@ -31,6 +31,10 @@ def exo_outputs():
     return [rules.exo_bo_figure.output, rules.push_test.output]
 
 
+def push_curve_outputs():
+    return [rules.push_curve.output] if PLAN.config.get("push_curve") else []
+
+
 def baseline_outputs():
     if not BASELINES:
         return []

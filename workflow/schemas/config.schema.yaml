@@ -64,6 +64,9 @@ properties:
             force: {type: number, minimum: 0}
             duration: {type: number, exclusiveMinimum: 0}
             body: {type: string}
+            direction:
+              description: random (seeded, world frame), or relative to where the body faces
+              enum: [random, forward, backward, left, right]
         exo:
           description: the hip exoskeleton, "optimised" (the tuned gains) or its settings (hbc/exo.py)
           oneOf:
@@ -71,6 +74,35 @@ properties:
             - {type: object}
         settings:
           type: object
+  push_curve:
+    type: object
+    additionalProperties: false
+    required: [levels, trials]
+    description: push-recovery curves (hbc/push_curve.py), one condition per level, direction and device, all on the same seeds
+    properties:
+      levels:
+        type: array
+        minItems: 2
+        items:
+          type: object
+          additionalProperties: false
+          required: [force, duration]
+          properties:
+            force: {type: number, exclusiveMinimum: 0}
+            duration: {type: number, exclusiveMinimum: 0}
+      trials: {type: integer, minimum: 1}
+      time: {type: number, minimum: 0, default: 1.0}
+      body: {type: string, default: pelvis}
+      directions:
+        type: array
+        minItems: 1
+        default: [random]
+        items: {enum: [random, forward, backward, left, right]}
+      devices:
+        type: array
+        minItems: 1
+        default: [none]
+        items: {enum: [none, optimised]}
   baselines:
     type: object
     additionalProperties: false

@@ -1,0 +1,155 @@
+"""Push-recovery curves: the probability of standing against the push's impulse, with and
+without the exoskeleton, and its 50 % threshold.
+
+A study's `push_curve:` section becomes one condition per level, direction and device, all
+with the seed key `push_curve`, so every level and both devices see the same seeds (start
+states and planner streams). Each trial gets one push at `time`; the impulse is force ×
+duration (N·s). Per direction the trials are fitted by a logistic regression (statsmodels)
+of standing on impulse with the device as a factor and its interaction with impulse:
+
+    logit P(stand) = b0 + b1·impulse + b2·exo + b3·impulse·exo
+
+The threshold of a device is the impulse at P = 0.5, −(b0 + b2·e)/(b1 + b3·e); its interval and
+that of the shift (with − without) come from the delta method on the fit's covariance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .analysis import wilson
+from .errors import ConfigError
+
+DEVICES = {"none": "off", "optimised": "exo"}
+Z95 = 1.959963984540054
+
+
+def condition_name(device: str, direction: str, level: int) -> str:
+    return f"curve_{DEVICES[device]}_{direction}_{level}"
+
+
+def curve_conditions(spec: dict) -> dict[str, dict]:
+    """The conditions of a push_curve section: name -> condition spec."""
+    out = {}
+    for device in spec.get("devices", ["none"]):
+        for direction in spec.get("directions", ["random"]):
+            for k, level in enumerate(spec["levels"]):
+                push = {"times": [float(spec.get("time", 1.0))], "force": float(level["force"]),
+                        "duration": float(level["duration"]), "body": spec.get("body", "pelvis"),
+                        "direction": direction}
+                c = {"trials": int(spec["trials"]), "seed_key": "push_curve", "push": push}
+                if device == "optimised":
+                    c["exo"] = "optimised"
+                out[condition_name(device, direction, k)] = c
+    return out
+
+
+def with_push_curve(study: dict) -> dict:
+    """The study with its push_curve section's conditions added (a copy; the same study
+    without the section)."""
+    spec = study.get("push_curve")
+    if not spec:
+        return study
+    added = curve_conditions(spec)
+    taken = sorted(set(added) & set(study["conditions"]))
+    if taken:
+        raise ConfigError(f"push_curve: condition {taken[0]!r} is also in conditions (rename it)")
+    if "optimised" in spec.get("devices", []) and not study.get("exoskeleton"):
+        raise ConfigError("push_curve.devices has 'optimised' but the config has no exoskeleton section")
+    return {**study, "conditions": {**study["conditions"], **added}}
+
+
+def curve_levels(spec: dict) -> list[dict]:
+    """One row per curve condition: condition, device, direction, level, force, duration, impulse."""
+    rows = []
+    for device in spec.get("devices", ["none"]):
+        for direction in spec.get("directions", ["random"]):
+            for k, level in enumerate(spec["levels"]):
+                f, d = float(level["force"]), float(level["duration"])
+                rows.append({"condition": condition_name(device, direction, k), "device": device,
+                             "direction": direction, "level": k, "force": f, "duration": d, "impulse": f * d})
+    return rows
+
+
+def level_rates(trials: list[dict]) -> list[dict]:
+    """Per device, direction and level: trials, stood and the Wilson interval of the rate.
+    trials: rows with device, direction, level, impulse, stood."""
+    groups: dict[tuple, list[bool]] = {}
+    for t in trials:
+        groups.setdefault((t["device"], t["direction"], t["level"], t["impulse"]), []).append(bool(t["stood"]))
+    return [{"device": dev, "direction": d, "level": k, "impulse": imp, "trials": len(s), "stood": sum(s),
+             **wilson(sum(s), len(s))} for (dev, d, k, imp), s in sorted(groups.items())]
+
+
+def _threshold(params: np.ndarray, e: float) -> tuple[float, np.ndarray]:
+    """Impulse at P = 0.5 for the device indicator e, and its gradient in the parameters."""
+    b0, b1, b2, b3 = params
+    num, den = b0 + b2 * e, b1 + b3 * e
+    x = -num / den
+    grad = np.array([-1 / den, num / den ** 2, -e / den, e * num / den ** 2])
+    return x, grad
+
+
+def fit_curves(trials: list[dict]) -> list[dict]:
+    """Per direction (and over all directions pooled, "all"): the threshold impulse of each
+    device with its 95 % interval, and the shift with − without with its interval and the
+    likelihood-ratio p-value of the device terms (b2 = b3 = 0). Rows: direction, device
+    ('none', 'optimised' or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, note."""
+    import warnings
+
+    import statsmodels.api as sm
+    from scipy import stats
+
+    out = []
+    directions = sorted({t["direction"] for t in trials})
+    for direction in directions + (["all"] if len(directions) > 1 else []):
+        rows = [t for t in trials if direction in ("all", t["direction"])]
+        devices = sorted({t["device"] for t in rows})
+        y = np.array([bool(t["stood"]) for t in rows], float)
+        imp = np.array([t["impulse"] for t in rows], float)
+        exo = np.array([t["device"] == "optimised" for t in rows], float)
+        both = len(devices) == 2
+        X = np.column_stack([np.ones_like(imp), imp, exo, imp * exo]) if both else np.column_stack([np.ones_like(imp), imp])
+        base = {"direction": direction, "trials": len(rows)}
+        note = ""
+        try:
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # separation is checked below, and said in the note
+                res = sm.Logit(y, X).fit(disp=0, maxiter=200)
+            params, cov = np.asarray(res.params), np.asarray(res.cov_params())
+            if not (np.all(np.isfinite(params)) and np.all(np.isfinite(cov))) or not res.mle_retvals.get("converged", True):
+                raise np.linalg.LinAlgError("no finite fit")
+        except Exception as e:  # perfect separation, or all stood / all fell
+            note = f"no logistic fit ({type(e).__name__}): the levels do not span the threshold"
+            for device in devices:
+                out.append({**base, "device": device, "threshold": math.nan, "ci_low": math.nan, "ci_high": math.nan,
+                            "p_value": math.nan, "slope": math.nan, "note": note})
+            continue
+        if not both:
+            params, cov = np.r_[params, 0.0, 0.0], np.pad(cov, (0, 2))
+        thresholds = {}
+        for device in devices:
+            e = 1.0 if device == "optimised" else 0.0
+            x, g = _threshold(params, e)
+            se = float(np.sqrt(g @ cov @ g))
+            thresholds[device] = (x, g)
+            out.append({**base, "device": device, "threshold": float(x), "ci_low": float(x - Z95 * se),
+                        "ci_high": float(x + Z95 * se), "p_value": math.nan,
+                        "slope": float(params[1] + params[3] * e), "note": note})
+        if both:
+            (x0, g0), (x1, g1) = thresholds["none"], thresholds["optimised"]
+            g = g1 - g0
+            se = float(np.sqrt(g @ cov @ g))
+            reduced = sm.Logit(y, X[:, :2]).fit(disp=0, maxiter=200)
+            p = float(stats.chi2.sf(2 * (res.llf - reduced.llf), 2))
+            out.append({**base, "device": "shift", "threshold": float(x1 - x0), "ci_low": float(x1 - x0 - Z95 * se),
+                        "ci_high": float(x1 - x0 + Z95 * se), "p_value": p, "slope": math.nan,
+                        "note": "with − without; likelihood-ratio test of the device terms"})
+    return out
+
+
+def curve(params_row: dict, impulse: np.ndarray) -> np.ndarray:
+    """P(stand) of a fitted device at these impulses, from its threshold and slope."""
+    return 1 / (1 + np.exp(-params_row["slope"] * (np.asarray(impulse, float) - params_row["threshold"])))

@@ -1,0 +1,92 @@
+import numpy as np
+import pytest
+
+from hbc import push_curve
+from hbc.errors import ConfigError
+
+SPEC = {"levels": [{"force": 40, "duration": 0.2}, {"force": 80, "duration": 0.2}], "trials": 3,
+        "time": 1.0, "directions": ["forward", "left"], "devices": ["none", "optimised"]}
+
+
+def test_a_section_becomes_conditions_with_one_seed_key():
+    conditions = push_curve.curve_conditions(SPEC)
+    assert len(conditions) == 2 * 2 * 2
+    c = conditions["curve_exo_left_1"]
+    assert c == {"trials": 3, "seed_key": "push_curve", "exo": "optimised",
+                 "push": {"times": [1.0], "force": 80.0, "duration": 0.2, "body": "pelvis", "direction": "left"}}
+    assert {c["seed_key"] for c in conditions.values()} == {"push_curve"}  # the same seeds everywhere
+    levels = {r["condition"]: r for r in push_curve.curve_levels(SPEC)}
+    assert levels["curve_off_forward_0"]["impulse"] == pytest.approx(8.0)
+    study = {"conditions": {"healthy": {"trials": 1}}, "exoskeleton": {"device": {}}, "push_curve": SPEC}
+    assert len(push_curve.with_push_curve(study)["conditions"]) == 9
+    with pytest.raises(ConfigError, match="no exoskeleton section"):
+        push_curve.with_push_curve({"conditions": {}, "push_curve": SPEC})
+    with pytest.raises(ConfigError, match="'curve_off_forward_0' is also in conditions"):
+        push_curve.with_push_curve({"conditions": {"curve_off_forward_0": {"trials": 1}}, "exoskeleton": {"device": {}},
+                                    "push_curve": SPEC})
+
+
+def _trials(thresholds, slope=0.6, per_level=150, levels=(10, 14, 18, 22, 26, 30), seed=0):
+    rng = np.random.default_rng(seed)
+    rows = []
+    for device, x50 in thresholds.items():
+        for k, imp in enumerate(levels):
+            p = 1 / (1 + np.exp(slope * (imp - x50)))  # more impulse, fewer stand
+            rows += [{"device": device, "direction": "forward", "level": k, "impulse": imp,
+                      "stood": bool(s)} for s in rng.random(per_level) < p]
+    return rows
+
+
+def test_the_fit_finds_each_threshold_and_the_shift():
+    rows = {r["device"]: r for r in push_curve.fit_curves(_trials({"none": 18.0, "optimised": 22.0}))}
+    for device, x50 in (("none", 18.0), ("optimised", 22.0)):
+        assert rows[device]["ci_low"] < x50 < rows[device]["ci_high"]
+        assert rows[device]["ci_high"] - rows[device]["ci_low"] < 2.0
+        assert rows[device]["slope"] < 0
+    shift = rows["shift"]
+    assert shift["ci_low"] < 4.0 < shift["ci_high"] and shift["ci_low"] > 0 and shift["p_value"] < 1e-6
+    # a device that changes nothing: the shift's interval holds 0
+    same = {r["device"]: r for r in push_curve.fit_curves(_trials({"none": 18.0, "optimised": 18.0}, seed=1))}
+    assert same["shift"]["ci_low"] < 0 < same["shift"]["ci_high"]
+    # the fitted curve is a half at the threshold
+    assert push_curve.curve(rows["none"], [rows["none"]["threshold"]])[0] == pytest.approx(0.5)
+
+
+def test_levels_that_do_not_span_the_threshold_give_no_fit_and_say_so():
+    rows = [{"device": "none", "direction": "forward", "level": k, "impulse": imp, "stood": True}
+            for k, imp in enumerate((5, 10)) for _ in range(4)]
+    out = push_curve.fit_curves(rows)
+    assert len(out) == 1 and np.isnan(out[0]["threshold"]) and "do not span" in out[0]["note"]
+    rates = push_curve.level_rates(rows)
+    assert [(r["level"], r["trials"], r["stood"]) for r in rates] == [(0, 4, 4), (1, 4, 4)]
+    assert rates[0]["ci_low"] < 0.6 and rates[0]["ci_high"] == pytest.approx(1.0)
+
+
+def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
+    import json
+    import subprocess
+
+    import polars as pl
+    from workflow_util import SNAKEMAKE, copy_workflow
+
+    wd = copy_workflow(tmp_path / "wf")
+    r = subprocess.run([*SNAKEMAKE, "--cores", "2", "results/tables/push_curve.csv", "results/figures/push_curve.png",
+                        "--config", "study=config/tiny_curve.yaml"], cwd=wd, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    trials = pl.read_parquet(wd / "results/trials/**/*.parquet", hive_partitioning=False)
+    curve = trials.filter(pl.col("condition").str.starts_with("curve_"))
+    assert curve.height == 2 * 2 * 2  # 2 levels × 2 directions × 2 trials, no device
+    assert curve.group_by("condition").agg(pl.col("seed").sort()).get_column("seed").to_list().count(
+        sorted(curve["seed"].unique().to_list())) == 4  # every condition has the same two seeds
+    pushes = {r["condition"]: json.loads(r["condition_changes"])["push"] for r in curve.iter_rows(named=True)}
+    assert pushes["curve_off_left_1"]["direction"] == "left" and pushes["curve_off_left_1"]["force"] == 3000.0
+    rates = pl.read_csv(wd / "results/figures/push_curve_levels.csv")
+    assert rates.height == 4 and set(rates["trials"]) == {2}
+    # 3000 N for 50 ms fells everyone, 50 N for 20 ms no one: no curve between, and the table says so
+    assert rates.filter(pl.col("level") == 1)["stood"].sum() == 0
+    assert rates.filter(pl.col("level") == 0)["stood"].sum() == 4
+    fits = pl.read_csv(wd / "results/tables/push_curve.csv")
+    assert set(fits["direction"]) == {"forward", "left", "all"}
+    assert (wd / "results/figures/push_curve.png").stat().st_size > 5000
+    assert fits["threshold"].is_nan().all() and fits["note"].str.contains("do not span").all()
