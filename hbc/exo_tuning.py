@@ -53,24 +53,29 @@ def cumulative_cost(model_name: str, model_path, exo: Exoskeleton, push: Push | 
 
 def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: Push | None, seeds: list[int],
          duration: float, values: dict | None, iterations: int, initial: int, history, seed: int = 0,
-         workers: int = 1, log=sys.stderr, reference: dict | None = None) -> list[dict]:
+         workers: int = 1, log=sys.stderr, reference: dict | None = None, batch: int = 1) -> list[dict]:
+    """batch: candidates proposed and evaluated together (their trials share the workers)."""
     unknown = [k for k in bounds if k not in GAINS]
     if unknown:
         raise ConfigError(f"bad exoskeleton bound {unknown[0]!r} (tunable: {', '.join(GAINS)})")
     bounds = {k: (float(lo), float(hi)) for k, (lo, hi) in bounds.items()}
 
     with ProcessPoolExecutor(max(1, workers)) as pool:
-        def objective(gains: dict) -> float:
-            exo = dataclasses.replace(device, **gains)
-            costs = list(pool.map(cumulative_cost, *zip(*[(model_name, model_path, exo, push, s, duration, values)
-                                                          for s in seeds])))
-            finite = [c for c in costs if np.isfinite(c)]
-            # a diverged trial scores as the worst finite one of the same x, doubled
-            worst = 2 * max(finite) if finite else 1e9
-            return -float(np.mean([c if np.isfinite(c) else worst for c in costs]))
+        def objective(candidates: list[dict]) -> list[float]:
+            """Every candidate's trials in one pool, then per candidate −(mean cumulative cost)."""
+            exos = [dataclasses.replace(device, **gains) for gains in candidates]
+            jobs = [(model_name, model_path, exo, push, s, duration, values) for exo in exos for s in seeds]
+            costs = np.array(list(pool.map(cumulative_cost, *zip(*jobs)))).reshape(len(exos), len(seeds))
+            out = []
+            for c in costs:
+                finite = c[np.isfinite(c)]
+                # a diverged trial scores as the worst finite one of the same x, doubled
+                worst = 2 * finite.max() if len(finite) else 1e9
+                out.append(-float(np.where(np.isfinite(c), c, worst).mean()))
+            return out
 
         return bo.optimise(objective, bounds, iterations, initial, history, seed=seed, log=log,
-                           given=[reference] if reference else [])
+                           given=[reference] if reference else [], batch=batch)
 
 
 def tune_study(model_name: str, model_path, tuning_json: str, settings_json: str, best_out, history_out,
@@ -84,7 +89,7 @@ def tune_study(model_name: str, model_path, tuning_json: str, settings_json: str
     rows = tune(model_name, model_path, Exoskeleton.from_spec("exoskeleton.device", t["device"]), t["bounds"],
                 Push.from_spec("exoskeleton.tuning.push", t["push"]) if t["push"] else None, t["seeds"],
                 t["duration"], json.loads(settings_json), t["iterations"], t["initial"], running, seed=t["seed"],
-                workers=workers, log=log, reference=t.get("reference"))
+                workers=workers, log=log, reference=t.get("reference"), batch=t.get("batch", 1))
     gains = {**t["device"], **bo.best(rows, list(t["bounds"]))}
     atomic_writes([(best_out, lambda tmp: Path(tmp).write_text(json.dumps(gains, indent=2, sort_keys=True))),
                    (history_out, lambda tmp: shutil.copyfile(running, tmp))])

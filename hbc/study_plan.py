@@ -95,6 +95,9 @@ class StudyPlan:
             "iterations": t["iterations"], "initial": t["initial"], "seed": t.get("seed", 0),
             "seeds": [trial_seed(self.config["base_seed"], "exo_tuning", i) for i in range(t["trials"])],
             "duration": t["duration"], "push": t.get("push"), "reference": t.get("reference"),
+            # candidates per acquisition step; 1 (the default) adds nothing, so a study's tuning
+            # and its running history stay as they were
+            **({"batch": t["batch"]} if t.get("batch", 1) != 1 else {}),
         })
 
     def push_test_files(self, kind: str) -> list[str]:

@@ -146,6 +146,10 @@ properties:
           duration: {type: number, exclusiveMinimum: 0}
           seed: {type: integer, minimum: 0, default: 0}
           workers: {type: integer, minimum: 1, default: 2}
+          batch:
+            type: integer
+            minimum: 1
+            description: candidates per BO step, proposed together by qLogNoisyExpectedImprovement and evaluated at once (1 = sequential log-EI)
           push:
             type: [object, "null"]
           reference:
