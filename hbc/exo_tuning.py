@@ -2,7 +2,8 @@
 
 Objective of gains x: the negative cumulative balance cost of a trial (the integral of the
 cost over time, run to the end even after a fall, so that falling never pays), averaged
-over the same seeded trials for every x. A reference device (the box's zero-torque corner,
+over the same seeded trials for every x; or (tuning.objective: standing_time) their mean
+standing time. A reference device (the box's zero-torque corner,
 say) can be evaluated first, so the history shows what tuning gains over it.
 """
 
@@ -27,6 +28,7 @@ from .model import Condition
 from .push import Push
 from .records import atomic_writes
 from .runner import run_seed
+from .summary import fall_measures
 from .trial_setup import TrialSetup, prepare
 
 
@@ -39,42 +41,58 @@ def _built(model_name: str, model_path, torque_limit: float, values_json: str) -
                    values, model_path)
 
 
-def cumulative_cost(model_name: str, model_path, exo: Exoskeleton, push: Push | None, seed: int,
-                    duration: float, values: dict | None) -> float:
+# what a candidate's trials are scored by: "cost", −(mean cumulative balance cost), the
+# paper's; or "standing_time", the mean time until a fall starts (the trial's duration if it
+# stands), which a single fall moves by less than it moves the cost
+OBJECTIVES = ("cost", "standing_time")
+
+
+def trial_scores(model_name: str, model_path, exo: Exoskeleton, push: Push | None, seed: int,
+                 duration: float, values: dict | None) -> dict[str, float]:
+    """One tuning trial's score by every objective: its cumulative cost (inf if it diverged)
+    and its standing time (0 if it diverged)."""
     base = _built(model_name, model_path, exo.torque_limit, json.dumps(values or {}, sort_keys=True))
     setup = base.with_condition(Condition("exo_tuning", {}, push, exo))
     result = run_seed(setup, seed, duration)
-    config = setup.config
     cost = np.asarray(result.frames.cost, float)
-    if result.diverged or not np.isfinite(cost).all():
-        return float("inf")
-    return float(cost.sum() / config.frame_rate)
+    bad = result.diverged or not np.isfinite(cost).all()
+    return {"cost": float("inf") if bad else float(cost.sum() / setup.config.frame_rate),
+            "standing_time": 0.0 if bad else float(fall_measures(result, setup.profile)["standing_time"])}
+
+
+
+def candidate_objective(scores: np.ndarray, objective: str = "cost") -> float:
+    """A candidate's objective (to maximise) from its trials' scores."""
+    if objective == "standing_time":
+        return float(np.mean(scores))
+    finite = scores[np.isfinite(scores)]
+    # a diverged trial scores as the worst finite one of the same x, doubled
+    worst = 2 * finite.max() if len(finite) else 1e9
+    return -float(np.where(np.isfinite(scores), scores, worst).mean())
 
 
 def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: Push | None, seeds: list[int],
          duration: float, values: dict | None, iterations: int, initial: int, history, seed: int = 0,
-         workers: int = 1, log=sys.stderr, reference: dict | None = None, batch: int = 1) -> list[dict]:
-    """batch: candidates proposed and evaluated together (their trials share the workers)."""
+         workers: int = 1, log=sys.stderr, reference: dict | None = None, batch: int = 1,
+         objective: str = "cost") -> list[dict]:
+    """batch: candidates proposed and evaluated together (their trials share the workers);
+    objective: one of OBJECTIVES."""
+    if objective not in OBJECTIVES:
+        raise ConfigError(f"bad exoskeleton tuning objective {objective!r} (known: {', '.join(OBJECTIVES)})")
     unknown = [k for k in bounds if k not in GAINS]
     if unknown:
         raise ConfigError(f"bad exoskeleton bound {unknown[0]!r} (tunable: {', '.join(GAINS)})")
     bounds = {k: (float(lo), float(hi)) for k, (lo, hi) in bounds.items()}
 
     with ProcessPoolExecutor(max(1, workers)) as pool:
-        def objective(candidates: list[dict]) -> list[float]:
-            """Every candidate's trials in one pool, then per candidate −(mean cumulative cost)."""
+        def evaluate(candidates: list[dict]) -> list[float]:
+            """Every candidate's trials in one pool, then each candidate's objective."""
             exos = [dataclasses.replace(device, **gains) for gains in candidates]
             jobs = [(model_name, model_path, exo, push, s, duration, values) for exo in exos for s in seeds]
-            costs = np.array(list(pool.map(cumulative_cost, *zip(*jobs)))).reshape(len(exos), len(seeds))
-            out = []
-            for c in costs:
-                finite = c[np.isfinite(c)]
-                # a diverged trial scores as the worst finite one of the same x, doubled
-                worst = 2 * finite.max() if len(finite) else 1e9
-                out.append(-float(np.where(np.isfinite(c), c, worst).mean()))
-            return out
+            scores = np.array([r[objective] for r in pool.map(trial_scores, *zip(*jobs))]).reshape(len(exos), len(seeds))
+            return [candidate_objective(row, objective) for row in scores]
 
-        return bo.optimise(objective, bounds, iterations, initial, history, seed=seed, log=log,
+        return bo.optimise(evaluate, bounds, iterations, initial, history, seed=seed, log=log,
                            given=[reference] if reference else [], batch=batch)
 
 
@@ -89,7 +107,8 @@ def tune_study(model_name: str, model_path, tuning_json: str, settings_json: str
     rows = tune(model_name, model_path, Exoskeleton.from_spec("exoskeleton.device", t["device"]), t["bounds"],
                 Push.from_spec("exoskeleton.tuning.push", t["push"]) if t["push"] else None, t["seeds"],
                 t["duration"], json.loads(settings_json), t["iterations"], t["initial"], running, seed=t["seed"],
-                workers=workers, log=log, reference=t.get("reference"), batch=t.get("batch", 1))
+                workers=workers, log=log, reference=t.get("reference"), batch=t.get("batch", 1),
+                objective=t.get("objective", "cost"))
     gains = {**t["device"], **bo.best(rows, list(t["bounds"]))}
     atomic_writes([(best_out, lambda tmp: Path(tmp).write_text(json.dumps(gains, indent=2, sort_keys=True))),
                    (history_out, lambda tmp: shutil.copyfile(running, tmp))])

@@ -98,6 +98,7 @@ class StudyPlan:
             # candidates per acquisition step; 1 (the default) adds nothing, so a study's tuning
             # and its running history stay as they were
             **({"batch": t["batch"]} if t.get("batch", 1) != 1 else {}),
+            **({"objective": t["objective"]} if t.get("objective", "cost") != "cost" else {}),
         })
 
     def push_test_files(self, kind: str) -> list[str]:

@@ -128,3 +128,13 @@ def test_policy_drives_the_real_pelvis_and_hips_to_their_targets():
     hips = ExoPolicy(model, profile, EXO).q_ref_hip + 0.3
     _, q = settle(joint_only, hips[None], np.zeros(1), steps=1500)
     np.testing.assert_allclose(q, hips, atol=0.03)
+
+
+def test_tuning_objectives_from_trial_scores():
+    import numpy as np
+
+    from hbc.exo_tuning import candidate_objective
+
+    costs = np.array([10.0, 30.0, np.inf])  # a diverged trial counts as twice the worst finite one
+    assert candidate_objective(costs, "cost") == pytest.approx(-(10 + 30 + 60) / 3)
+    assert candidate_objective(np.array([5.0, 2.5, 0.0]), "standing_time") == pytest.approx(2.5)

@@ -146,6 +146,9 @@ properties:
           duration: {type: number, exclusiveMinimum: 0}
           seed: {type: integer, minimum: 0, default: 0}
           workers: {type: integer, minimum: 1, default: 2}
+          objective:
+            enum: [cost, standing_time]
+            description: a candidate's score, −(mean cumulative balance cost) or the mean standing time (hbc/exo_tuning.py)
           batch:
             type: integer
             minimum: 1
