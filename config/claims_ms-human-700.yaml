@@ -1,7 +1,8 @@
 # The paper's injury findings on the paper's model (issue 17): 20 healthy trials and, on the
-# same 20 seeds, the left rectus femoris at 0.3 of its force capacity, each injured trial
-# paired with the healthy trial of its seed. A 5 s MS-Human-700 trial takes about 250 CPU
-# seconds here (24 particles, 2 ms rollouts, welded arms), so about 170 CPU-minutes.
+# same 20 seeds, the left rectus femoris at 0.1 of its force capacity (the default injury),
+# each injured trial paired with the healthy trial of its seed. A 5 s MS-Human-700 trial
+# takes about 250 CPU seconds here (24 particles, 2 ms rollouts, welded arms), so about 170
+# CPU-minutes.
 # snakemake --cores 2 --config study=config/claims_ms-human-700.yaml \
 #   model_path=/path/to/ms-human-700/mj_fullbody_simple.xml -- results/tables/claims.csv
 model: ms-human-700
@@ -13,7 +14,7 @@ threads_per_trial: 1
 settings: {}
 conditions:
   healthy: {trials: 20}
-  injured: {trials: 20, seed_key: healthy, muscle_force_scale: {rectus_femoris.left: 0.3}}
+  injured: {trials: 20, seed_key: healthy, muscle_force_scale: {rectus_femoris.left: 0.1}}
 analysis:
   settle_time: 0.5
   com_examples: 2

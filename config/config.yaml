@@ -20,12 +20,15 @@ conditions:
   injured:
     trials: 6
     seed_key: healthy         # the healthy trials' seeds: each injured trial is paired with one
-    # left rectus femoris at 30 % of its force capacity: the paper restricts its
-    # force-generating capacity (after Unuvar et al. 2023) without giving the factor;
-    # 0.3 is a marked loss of function that still leaves the knee extensors working.
-    # Measured: it does not bind while standing (weakened_saturation 0 in every standing
-    # trial); from 0.1 down it does (docs/status.md, config/injury_dose.yaml)
-    muscle_force_scale: {rectus_femoris.left: 0.3}
+    # left rectus femoris at 10 % of its force capacity: the paper restricts its
+    # force-generating capacity (after Unuvar et al. 2023) without giving the factor. The
+    # controller inverts the muscle it drives, so a weakened muscle delivers the same force
+    # until it saturates: in 40 paired 5 s trials (config/claims_myofullbody.yaml) × 0.3
+    # never saturated (0 of 40 trials), × 0.1 did in 22 of 40 (5.7 % of controlled steps on
+    # average, up to 40 %), so × 0.1 is the mildest factor measured that is an injury at all.
+    # Neither changed the balance region, the lean or the right RF force measurably at
+    # 29-30 pairs (docs/status.md)
+    muscle_force_scale: {rectus_femoris.left: 0.1}
   pushed:
     # healthy, pushed at the pelvis three times in seeded horizontal directions, so that
     # a small study has falls for the contact-site figure (measured on MyoFullBody, 0.2 s

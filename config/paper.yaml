@@ -20,7 +20,7 @@ conditions:
   injured:
     trials: 1280
     seed_key: healthy          # paired with the first 1,280 healthy trials by seed
-    muscle_force_scale: {rectus_femoris.left: 0.3}
+    muscle_force_scale: {rectus_femoris.left: 0.1}   # the default study's injury (config/config.yaml)
 
   exo_off:
     trials: 200

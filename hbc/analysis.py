@@ -143,10 +143,10 @@ def com_paths(df, forward) -> tuple[list[dict], "object"]:
     return paths, data
 
 
-def balance_regions(df, forward, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
+def balance_regions(df, starts, forward, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
     """Per condition, the highest-density CoM region (mm, AP/ML from each trial's initial
-    support centroid) over all frames of standing trials (rows of standing_com.sql)."""
-    starts = start_centroids(df)
+    support centroid) over all frames of standing trials (rows of standing_com.sql;
+    starts: start_centroids of start_points.sql's rows)."""
     regions, rows = {}, []
     for (cond,), g in df.group_by("condition", maintain_order=True):
         rel = []

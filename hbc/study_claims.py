@@ -64,8 +64,9 @@ def claims_table(i, p) -> pl.DataFrame:
     rows += claims.emg_consistency([t["soleus"] for t in per_trial.values() if "soleus" in t], sim_shares, shares_ref, bound)
 
     # 4-6. CoM of the standing trials: sway convergence, balance region, forward lean
-    com_rows = database.run_sql_file(con, i.com_sql, {"settle": p.settle, "conditions": [p.reference, *p.injured]})
-    starts = analysis.start_centroids(com_rows) if len(com_rows) else {}
+    quiet = [p.reference, *p.injured]
+    com_rows = database.run_sql_file(con, i.com_sql, {"settle": p.settle, "conditions": quiet})
+    starts = analysis.start_centroids(database.run_sql_file(con, i.start_sql, {"conditions": quiet}))
     trials = claims.per_trial_com(com_rows, forward, starts) if len(com_rows) else {}
     ref_com = [c for cond, _, c in trials.values() if cond == p.reference and len(c) >= 4]
     halves = [claims.sway_halves(c) for c in ref_com]

@@ -2,6 +2,7 @@ rule claims:
     input:
         unpack(PLAN.claims_inputs),
         com_sql="workflow/sql/standing_com.sql",
+        start_sql="workflow/sql/start_points.sql",
         muscles_sql="workflow/sql/muscle_means.sql",
         pairs_sql="workflow/sql/push_pairs.sql",
         rectus_femoris="results/figures/rectus_femoris.csv",

@@ -32,6 +32,7 @@ rule balance_region:
     input:
         unpack(PLAN.study_records),
         sql="workflow/sql/standing_com.sql",
+        start_sql="workflow/sql/start_points.sql",
     output:
         png=report(
             "results/figures/balance_region.png",
