@@ -143,16 +143,36 @@ def com_paths(df, forward) -> tuple[list[dict], "object"]:
     return paths, data
 
 
+def com_in_body_frame(df, starts, forward) -> np.ndarray:
+    """(rows, 2): every row's CoM in mm, AP/ML from its trial's initial support centroid
+    (starts: start_centroids), at once for all rows."""
+    import polars as pl
+
+    origin = pl.DataFrame({"trial_id": list(starts), "ox": [c[0] for _, c in starts.values()],
+                           "oy": [c[1] for _, c in starts.values()]}, schema_overrides={"trial_id": pl.String})
+    o = df.select("trial_id").join(origin, on="trial_id", how="left", maintain_order="left")
+    return to_body_frame(df.select("com_x", "com_y").to_numpy(), o.select("ox", "oy").to_numpy(), forward) * 1e3
+
+
+def trial_runs(df) -> list[slice]:
+    """The rows of each trial, for rows grouped by trial (as the SQL files order them)."""
+    if not len(df):
+        return []
+    run = df["trial_id"].rle_id().to_numpy()
+    edges = np.r_[0, np.flatnonzero(np.diff(run)) + 1, len(run)]
+    return [slice(a, b) for a, b in zip(edges[:-1], edges[1:])]
+
+
 def balance_regions(df, starts, forward, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
     """Per condition, the highest-density CoM region (mm, AP/ML from each trial's initial
     support centroid) over all frames of standing trials (rows of standing_com.sql;
     starts: start_centroids of start_points.sql's rows)."""
     regions, rows = {}, []
-    for (cond,), g in df.group_by("condition", maintain_order=True):
-        rel = []
-        for (tid,), t in g.group_by("trial_id", maintain_order=True):
-            rel.append(to_body_frame(t.select("com_x", "com_y").to_numpy(), starts[tid][1], forward))
-        pts = np.concatenate(rel) * 1e3
+    body = com_in_body_frame(df, starts, forward) if len(df) else np.empty((0, 2))
+    condition = df["condition"].to_numpy() if len(df) else np.array([])
+    for cond in dict.fromkeys(condition.tolist()):
+        g = df.filter(df["condition"] == cond)
+        pts = body[condition == cond]
         r = highest_density_region(pts, mass, bin_size * 1e3)
         regions[cond] = r
         rows.append({"condition": cond, "trials": g["trial_id"].n_unique(), "frames": len(pts), "mass": mass,

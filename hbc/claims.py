@@ -15,7 +15,7 @@ import numpy as np
 from scipy import stats
 
 from . import analysis
-from .analysis import to_body_frame, wilson
+from .analysis import wilson
 from .muscle_means import group_means
 
 B = 2000  # bootstrap resamples
@@ -318,12 +318,12 @@ def gluteal_activation(without: dict, with_exo: dict) -> dict:
 
 def per_trial_com(df, forward, start_centroids) -> dict[str, tuple[str, int, np.ndarray]]:
     """trial_id -> (condition, seed, CoM positions in mm, body frame) of rows of standing_com.sql."""
-    out = {}
-    for (tid,), g in df.group_by("trial_id", maintain_order=True):
-        row = g.row(0, named=True)
-        com = to_body_frame(g.select("com_x", "com_y").to_numpy(), start_centroids[tid][1], forward) * 1e3
-        out[tid] = (row["condition"], int(tid.rsplit("/", 1)[1]), com)
-    return out
+    if not len(df):
+        return {}
+    body = analysis.com_in_body_frame(df, start_centroids, forward)
+    ids, conditions = df["trial_id"].to_list(), df["condition"].to_list()
+    return {ids[r.start]: (conditions[r.start], int(ids[r.start].rsplit("/", 1)[1]), body[r])
+            for r in analysis.trial_runs(df)}
 
 
 def per_trial_rms_pct(rows, groups: dict[str, list[str]]) -> dict[str, dict[str, float]]:
