@@ -185,7 +185,7 @@ def sway_halves(com_mm: np.ndarray) -> tuple[float, float]:
     return tuple(float(np.linalg.norm(h - h.mean(axis=0), axis=1).std()) for h in halves)
 
 
-def _trial_histograms(trials: list[np.ndarray], edges) -> "sparse.csr_matrix":
+def _trial_histograms(trials: list[np.ndarray], edges):
     """(trials, cells): each trial's CoM histogram on one grid (np.histogram2d's bins)."""
     from scipy import sparse
 
