@@ -35,12 +35,17 @@ def to_body_frame(xy: np.ndarray, origin: np.ndarray, forward) -> np.ndarray:
     return np.stack([d @ ap, d @ ml], axis=-1)
 
 
+def _gaussian_kernel(sigma_bins: float) -> np.ndarray:
+    """The balance region's smoothing kernel, normalised, to 3 sigma either side."""
+    r = int(np.ceil(3 * sigma_bins))
+    k = np.exp(-0.5 * (np.arange(-r, r + 1) / sigma_bins) ** 2)
+    return k / k.sum()
+
+
 def _smooth(counts: np.ndarray, sigma_bins: float) -> np.ndarray:
     if sigma_bins <= 0:
         return counts.astype(float)
-    r = int(np.ceil(3 * sigma_bins))
-    k = np.exp(-0.5 * (np.arange(-r, r + 1) / sigma_bins) ** 2)
-    k /= k.sum()
+    k = _gaussian_kernel(sigma_bins)
     out = np.apply_along_axis(np.convolve, 0, counts.astype(float), k, mode="same")
     return np.apply_along_axis(np.convolve, 1, out, k, mode="same")
 
@@ -62,9 +67,7 @@ def region_areas(counts: np.ndarray, mass: float, bin_size: float, smooth_bins: 
 
     density = counts.astype(float)
     if smooth_bins > 0:
-        r = int(np.ceil(3 * smooth_bins))
-        k = np.exp(-0.5 * (np.arange(-r, r + 1) / smooth_bins) ** 2)
-        k /= k.sum()
+        k = _gaussian_kernel(smooth_bins)
         density = convolve1d(convolve1d(density, k, axis=1, mode="constant"), k, axis=2, mode="constant")
     flat = density.reshape(len(density), -1)
     flat = flat / flat.sum(axis=1, keepdims=True)

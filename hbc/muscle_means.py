@@ -74,6 +74,15 @@ def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
     return with_metadata(table, {"settle_time": settle, "muscles": muscles})
 
 
+def query(con, sql, groups: dict[str, list[str]], period: str, conditions, stood_only: bool):
+    """The muscle_means rows of the groups' muscles in one period (workflow/sql/muscle_means.sql)
+    for the trials of `conditions`, those that stood only where stood_only."""
+    from .database import run_sql_file
+
+    return run_sql_file(con, sql, {"period": period, "muscles": sum(groups.values(), []),
+                                   "conditions": list(conditions), "stood_only": stood_only})
+
+
 def group_means(rows, groups: dict[str, list[str]], value: str) -> list[dict]:
     """Per trial and label: the mean of `value` over the label's muscles (rows: the
     muscle_means view's, one period). groups: label -> muscle names."""

@@ -20,10 +20,10 @@ import math
 import numpy as np
 
 from .analysis import wilson
+from .claims import Z_ALPHA as Z95
 from .errors import ConfigError
 
 DEVICES = {"none": "off", "optimised": "exo"}
-Z95 = 1.959963984540054
 
 
 def condition_name(device: str, direction: str, level: int) -> str:
@@ -33,16 +33,13 @@ def condition_name(device: str, direction: str, level: int) -> str:
 def curve_conditions(spec: dict) -> dict[str, dict]:
     """The conditions of a push_curve section: name -> condition spec."""
     out = {}
-    for device in spec.get("devices", ["none"]):
-        for direction in spec.get("directions", ["random"]):
-            for k, level in enumerate(spec["levels"]):
-                push = {"times": [float(spec.get("time", 1.0))], "force": float(level["force"]),
-                        "duration": float(level["duration"]), "body": spec.get("body", "pelvis"),
-                        "direction": direction}
-                c = {"trials": int(spec["trials"]), "seed_key": "push_curve", "push": push}
-                if device == "optimised":
-                    c["exo"] = "optimised"
-                out[condition_name(device, direction, k)] = c
+    for r in curve_levels(spec):
+        push = {"times": [float(spec.get("time", 1.0))], "force": r["force"], "duration": r["duration"],
+                "body": spec.get("body", "pelvis"), "direction": r["direction"]}
+        c = {"trials": int(spec["trials"]), "seed_key": "push_curve", "push": push}
+        if r["device"] == "optimised":
+            c["exo"] = "optimised"
+        out[r["condition"]] = c
     return out
 
 

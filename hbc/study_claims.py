@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import polars as pl
 
-from . import analysis, claims, database
+from . import analysis, claims, database, muscle_means
 from .profile import load_profile_file
 from .muscle_means import muscle_groups
 from .records import file_metadata
@@ -53,8 +53,7 @@ def claims_table(i, p) -> pl.DataFrame:
 
     # 3. EMG: soleus bound and shares, over the reference condition's standing trials
     groups = muscle_groups(muscles, profile["muscles"], {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
-    emg_rows = database.run_sql_file(con, i.muscles_sql, {"period": "standing", "muscles": sum(groups.values(), []),
-                                                          "conditions": [p.reference], "stood_only": True})
+    emg_rows = muscle_means.query(con, i.muscles_sql, groups, "standing", [p.reference], stood_only=True)
     per_trial = claims.per_trial_rms_pct(emg_rows, groups)
     reference = pl.read_csv(i.emg_reference)
     bound = reference.filter((pl.col("muscle") == "soleus") & (pl.col("quantity") == "activation_upper_bound"))["value"][0]

@@ -44,6 +44,7 @@ class StudyPlan:
         # quiet conditions with weakened muscles, compared with the reference in the claims
         self.injured = [c for c in self.quiet
                         if c != self.reference and config["conditions"][c].get("muscle_force_scale")]
+        self.curve_levels = curve_levels(config["push_curve"]) if config.get("push_curve") else []
         self.sql_dir = Path(sql_dir)
         self.render_picks = self._render_picks()
         check_footers(self.shard_files("trials") + self.shard_files("frames"), REBUILD)
@@ -56,9 +57,9 @@ class StudyPlan:
     def study_records(self, wildcards=None) -> dict:
         return {"trials": self.shard_files("trials"), "frames": self.shard_files("frames")}
 
-    def muscle_records(self, wildcards=None, conditions=None) -> dict:
+    def muscle_records(self, wildcards=None) -> dict:
         """The trials and the per-trial muscle means (rule muscle_means) of the study."""
-        return {"trials": self.shard_files("trials", conditions), "muscles": self.shard_files("muscles", conditions)}
+        return {"trials": self.shard_files("trials"), "muscles": self.shard_files("muscles")}
 
     def shard_seeds(self, wildcards) -> list[int]:
         return self.shards[(wildcards.condition, int(wildcards.shard))]["seeds"]
@@ -111,11 +112,10 @@ class StudyPlan:
     # --- push-recovery curves -----------------------------------------------------------
     def push_curve_levels(self) -> str:
         """Each curve condition's device, direction, level and impulse (JSON, for params)."""
-        return _json(curve_levels(self.config["push_curve"]) if self.config.get("push_curve") else [])
+        return _json(self.curve_levels)
 
     def push_curve_files(self) -> list[str]:
-        names = [r["condition"] for r in curve_levels(self.config["push_curve"])] if self.config.get("push_curve") else []
-        return self.shard_files("trials", names)
+        return self.shard_files("trials", [r["condition"] for r in self.curve_levels])
 
     # --- baselines and claims ------------------------------------------------------------
     def baseline_policy_input(self, wildcards) -> dict:
@@ -163,14 +163,16 @@ class StudyPlan:
         """Every analysis rule reads the whole study's frames."""
         return self.config["duration"] * sum(len(s["seeds"]) for s in self.shards.values())
 
+    def shard_sim_seconds(self, wildcards) -> float:
+        return len(self.shard_seeds(wildcards)) * self.config["duration"]
+
     def shard_runtime(self, wildcards, attempt) -> int:
-        sim = len(self.shard_seeds(wildcards)) * self.config["duration"]
-        return attempt * resources.runtime_minutes(self.model_name, self.planner_config(wildcards.condition), sim,
+        return attempt * resources.runtime_minutes(self.model_name, self.planner_config(wildcards.condition),
+                                                   self.shard_sim_seconds(wildcards),
                                                    self.config.get("threads_per_trial", 1))
 
     def shard_mem_mb(self, wildcards, attempt) -> int:
-        sim = len(self.shard_seeds(wildcards)) * self.config["duration"]
-        return attempt * resources.memory_mb(self.model_name, sim)
+        return attempt * resources.memory_mb(self.model_name, self.shard_sim_seconds(wildcards))
 
     def tuning_parallel(self) -> int:
         return min(self.exo["tuning"]["workers"], self.exo["tuning"]["trials"])
@@ -185,8 +187,7 @@ class StudyPlan:
         return attempt * resources.memory_mb(self.model_name, held, processes=1 + self.tuning_parallel())
 
     def muscle_means_mem_mb(self, wildcards, attempt) -> int:
-        sim = len(self.shard_seeds(wildcards)) * self.config["duration"]
-        return attempt * resources.muscle_means_memory_mb(self.model_name, sim)
+        return attempt * resources.muscle_means_memory_mb(self.model_name, self.shard_sim_seconds(wildcards))
 
     def analysis_mem_mb(self, wildcards, attempt) -> int:
         return attempt * resources.analysis_memory_mb(self.study_sim_seconds())

@@ -2,7 +2,7 @@
 
 import polars as pl
 
-from hbc import analysis, database, figures
+from hbc import analysis, database, figures, muscle_means
 from hbc.muscle_means import muscle_groups
 from hbc.profile import load_profile_file
 from hbc.records import file_metadata, write_dataframe
@@ -15,8 +15,7 @@ profile = load_profile_file(p.model)
 groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], profile["muscles"],
                        {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
 con = database.connect(i.trials, [], i.muscles)
-rows = database.run_sql_file(con, i.sql, {"period": "standing", "muscles": sum(groups.values(), []),
-                                          "conditions": list(p.conditions), "stood_only": True})
+rows = muscle_means.query(con, i.sql, groups, "standing", p.conditions, stood_only=True)
 summary = analysis.emg_summary(rows, groups)
 reference = pl.read_csv(i.reference).to_dicts()
 write_dataframe(o.data, pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}))

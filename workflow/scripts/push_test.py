@@ -2,7 +2,7 @@
 
 import polars as pl
 
-from hbc import analysis, database, figures
+from hbc import analysis, database, figures, muscle_means
 from hbc.muscle_means import group_means, muscle_groups
 from hbc.profile import load_profile_file
 from hbc.records import file_metadata, write_dataframe
@@ -24,8 +24,7 @@ figures.save(figures.push_success(success, pairs, paired), o.success_png, o.succ
 glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]
 groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
                        {g: [(g, "left"), (g, "right")] for g in glutei})
-rows = database.run_sql_file(con, i.muscles_sql, {"period": "before_fall", "muscles": sum(groups.values(), []),
-                                                  "conditions": [p.without, p.with_exo], "stood_only": False})
+rows = muscle_means.query(con, i.muscles_sql, groups, "before_fall", [p.without, p.with_exo], stood_only=False)
 table = group_means(rows, groups, "mean_activation")
 write_dataframe(o.glutei, pl.DataFrame(table, schema_overrides={"mean": pl.Float64}))
 figures.save(figures.muscle_activation_bars(table, [p.without, p.with_exo], glutei), o.glutei_png, o.glutei_pdf)

@@ -2,7 +2,7 @@
 
 import polars as pl
 
-from hbc import database, figures
+from hbc import database, figures, muscle_means
 from hbc.muscle_means import group_means, muscle_groups
 from hbc.profile import load_profile_file
 from hbc.records import file_metadata, write_dataframe
@@ -14,8 +14,7 @@ i, o, p = snakemake.input, snakemake.output, snakemake.params
 groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
                        {"left": [("rectus_femoris", "left")], "right": [("rectus_femoris", "right")]})
 con = database.connect(i.trials, [], i.muscles)
-rows = database.run_sql_file(con, i.sql, {"period": "standing", "muscles": sum(groups.values(), []),
-                                          "conditions": list(p.conditions), "stood_only": True})
+rows = muscle_means.query(con, i.sql, groups, "standing", p.conditions, stood_only=True)
 table = [
     {"condition": r["condition"], "trial_id": r["trial_id"], "side": r["name"], "mean_force": r["mean"]}
     for r in group_means(rows, groups, "mean_force")
