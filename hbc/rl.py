@@ -37,9 +37,10 @@ class SacSettings:
     batch_size: int = 256
     learning_rate: float = 3e-4
     seed: int = 0
-    # per decision while the episode lasts; above a standing step's cost: under HBC, standing
-    # MyoFullBody trials' cost per step was 11-12 (median), 16-18 (95th percentile), at most
-    # 22.4 (docs/status.md), and a falling body's rises past 50 within 0.3 s
+    # per decision while the episode lasts; above almost every standing step's cost: in the
+    # 40-pair study's 100 standing MyoFullBody trials under HBC the cost of a frame after 0.5 s
+    # was 10.7-12.0 (median), 19.4-22.3 (99th percentile), at most 34.2 (docs/status.md), and a
+    # falling body's rises past 50 within 0.3 s
     alive_bonus: float = 30.0
 
     @classmethod
