@@ -7,12 +7,18 @@ python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
    under new trial ids (copy k's seeds offset by k × 2**32, so healthy and injured replicas
    stay paired by seed) until the conditions hold about --trials trials, laid out
    as the study config `<out>/config/scale.yaml` plans its shards. Frames are written as the
-   pipeline writes them (hbc/records.py), all columns.
+   pipeline writes them (hbc/records.py), all columns. The workflow (Snakefile, rules,
+   scripts, SQL) is this checkout's, so a change to it is measured on the same data.
 2. Time, one after another: the page-checksum check of every shard (once per file version,
    hbc/records.py); the per-trial muscle means of every shard (rule muscle_means, one job per
-   shard, --jobs processes; done once per shard, as Snakemake would); then each analysis script of the workflow run by hand on that study
-   (`python workflow/scripts/<rule>.py study=config/scale.yaml`, the job Snakemake would
-   run), and `hbc query` over the views; wall time and peak resident memory of each.
+   shard, --jobs processes; done once per shard, as Snakemake would); then each analysis rule
+   of the workflow as Snakemake runs it (`snakemake <rule> --forcerun <rule> --allowed-rules
+   <rule>`: that job alone, on the replicated shards), and `hbc query` over the views. A rule's
+   time and peak memory are its job's, from the rule's `benchmark:` file (what the workflow
+   spends on it); beside them, the whole `snakemake` command's wall time, which adds
+   Snakemake's start and the parsing of the Snakefile and plan (paid once per command, not
+   per job). `--by-hand` times `python workflow/scripts/<rule>.py study=config/scale.yaml`
+   instead, which pays that parsing in every run.
 Target on a 2-core machine: each under 10 s, peak memory under 4 GB. Rules the source study
 has no data for (the push test without an exoskeleton) are reported as not run.
 """
@@ -29,6 +35,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+REPOSITORY = Path(__file__).resolve().parents[1]
 RULES = ["events", "contact_sites", "balance_region", "com_trajectories", "rectus_femoris", "emg", "push_test",
          "database", "claims"]
 QUERIES = {
@@ -127,11 +134,11 @@ def build(source: Path, out: Path, target_trials: int, jobs: int, study_file: st
         spec["conditions"][cond]["trials"] = n * per * group
     spec["trials_per_shard"] = per * group
     out.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "workflow", "config", "data", "envs"):
-        if (source / name).is_dir():
-            shutil.copytree(source / name, out / name, dirs_exist_ok=True)
+    for name in ("Snakefile", "workflow", "config", "data", "envs"):  # the workflow being measured: this checkout's
+        if (REPOSITORY / name).is_dir():
+            shutil.copytree(REPOSITORY / name, out / name, dirs_exist_ok=True)
         else:
-            shutil.copy(source / name, out / name)
+            shutil.copy(REPOSITORY / name, out / name)
     (out / "config/scale.yaml").write_text(yaml.safe_dump(spec, sort_keys=False))
     for extra in ("baselines", "exo"):
         if (source / "results" / extra).exists():
@@ -152,6 +159,27 @@ def timed(cmd, cwd) -> dict:
             "error": errors[-1] if r.returncode and errors else ""}
 
 
+def timed_rule(rule: str, out: Path, by_hand: bool) -> dict:
+    """One analysis rule's job on the replicated study: its own time and peak memory (the
+    rule's benchmark file), and the wall time of the command that ran it."""
+    if by_hand:
+        return timed([sys.executable, f"workflow/scripts/{rule}.py", "study=config/scale.yaml"], out)
+    snakemake = Path(sys.executable).with_name("snakemake")
+    bench = out / "results/benchmarks" / f"{rule}.tsv"
+    bench.unlink(missing_ok=True)
+    # only this rule may run: the replicated shards have no Snakemake provenance, and code
+    # changes since they were written must not rerun (or delete) them
+    r = timed([str(snakemake), rule, "--cores", "2", "--forcerun", rule, "--allowed-rules", rule,
+               "--rerun-triggers", "mtime", "--config", "study=config/scale.yaml"], out)
+    if r["rc"] or not bench.exists():
+        return {**r, "command_wall_s": r["wall_s"], "wall_s": float("nan")}
+    with open(bench) as fh:
+        job = next(csv.DictReader(fh, delimiter="\t"))
+    peak = float(job["max_rss"]) if job["max_rss"] not in ("", "NA") else float("nan")  # NA: too short to sample
+    return {"wall_s": float(job["s"]), "peak_mb": peak, "rc": 0, "error": "",
+            "command_wall_s": r["wall_s"]}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--source", default=".", help="a study folder whose results/ a full run wrote")
@@ -160,6 +188,7 @@ def main():
     ap.add_argument("--study", default="config/config.yaml", help="the source study's config, relative to --source")
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--csv", default="results/query_scale.csv")
+    ap.add_argument("--by-hand", action="store_true", help="time each rule's script run by hand, not its Snakemake job")
     a = ap.parse_args()
     source, out = Path(a.source).resolve(), Path(a.out).resolve()
     if not (out / "config/scale.yaml").exists():
@@ -186,16 +215,18 @@ def main():
             rows.append({"what": f"rule {rule}", "wall_s": float("nan"), "peak_mb": float("nan"), "rc": 0,
                          "error": "not run: the source study has no push test"})
             continue
-        r = timed([py, f"workflow/scripts/{rule}.py", "study=config/scale.yaml"], out)
+        r = timed_rule(rule, out, a.by_hand)
         rows.append({"what": f"rule {rule}", **r})
-        print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
+        command = f"(command {r['command_wall_s']:.1f} s)" if "command_wall_s" in r else ""
+        print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {command} {r['error']}",
+              flush=True)
     for name, sql in QUERIES.items():
         r = timed([py, "-m", "hbc", "query", sql, "--results", "results"], out)
         rows.append({"what": f"hbc query: {name}", **r})
         print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
     Path(a.csv).parent.mkdir(parents=True, exist_ok=True)
     with open(a.csv, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w = csv.DictWriter(fh, fieldnames=list(dict.fromkeys(k for r in rows for k in r)))
         w.writeheader()
         w.writerows(rows)
     return 0

@@ -62,8 +62,9 @@ def balance_regions(regions: dict[str, dict], reference: str, mass: float):
         r = regions[name]
         ap, ml = r["edges"]
         density = r["density"]
+        # rasterized: as vector cells the density grid makes the PDF slow to write and to open
         ax.pcolormesh(ml, ap, np.where(density > 1e-6 * density.max(), density, np.nan), cmap="Blues",
-                      shading="flat")
+                      shading="flat", rasterized=True)
         _contour(ax, r, color="k", ls="-", label=f"{name}: {mass:.0%} region")
         if ref is not None and name != reference:
             _contour(ax, ref, color="red", ls="--", label=f"{reference}: {mass:.0%} region")
