@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 from scipy import stats
 
@@ -146,39 +148,55 @@ def com_paths(df, forward) -> tuple[list[dict], "object"]:
     return paths, data
 
 
-def com_in_body_frame(df, starts, forward) -> np.ndarray:
-    """(rows, 2): every row's CoM in mm, AP/ML from its trial's initial support centroid
-    (starts: start_centroids), at once for all rows."""
+def standing_com(con, com_sql, start_sql, settle: float, conditions: list[str], forward):
+    """The CoM of the standing trials' frames from `settle` on, in mm in each trial's body frame
+    (AP, ML from its initial support centroid), computed in DuckDB so that no per-frame
+    strings leave it. Returns (trials, k, body): one row per trial (k, trial_id, condition,
+    ordered by condition and trial), each frame's trial k and its CoM (frames, 2), frames
+    grouped by trial in time order."""
     import polars as pl
 
-    origin = pl.DataFrame({"trial_id": list(starts), "ox": [c[0] for _, c in starts.values()],
-                           "oy": [c[1] for _, c in starts.values()]}, schema_overrides={"trial_id": pl.String})
-    o = df.select("trial_id").join(origin, on="trial_id", how="left", maintain_order="left")
-    return to_body_frame(df.select("com_x", "com_y").to_numpy(), o.select("ox", "oy").to_numpy(), forward) * 1e3
+    from . import database
+
+    starts_df = database.run_sql_file(con, start_sql, {"conditions": list(conditions)})
+    starts = start_centroids(starts_df)
+    trials = starts_df.select("condition", "trial_id").unique("trial_id", maintain_order=True)
+    trials = trials.filter(pl.col("trial_id").is_in(list(starts)))  # a trial without start points has no frame
+    trials = trials.with_columns(k=pl.int_range(pl.len(), dtype=pl.Int32),
+                                 ox=pl.Series([float(starts[t][1][0]) for t in trials["trial_id"]], dtype=pl.Float64),
+                                 oy=pl.Series([float(starts[t][1][1]) for t in trials["trial_id"]], dtype=pl.Float64))
+    con.register("start_origins", trials.select("k", "trial_id", "ox", "oy").to_arrow())
+    ap, ml = body_axes(forward)
+    axes = {"ax": float(ap[0]), "ay": float(ap[1]), "lx": float(ml[0]), "ly": float(ml[1])}
+    try:
+        rows = con.sql(Path(com_sql).read_text(), params={"settle": settle, **axes}).fetchnumpy()
+    finally:
+        con.unregister("start_origins")
+    k = np.asarray(rows["k"], np.int64)
+    body = np.stack([np.asarray(rows["ap_mm"], float), np.asarray(rows["ml_mm"], float)], axis=-1)
+    return trials.select("k", "trial_id", "condition"), k, body.reshape(-1, 2)
 
 
-def trial_runs(df) -> list[slice]:
+def trial_runs(trial_of_row) -> list[slice]:
     """The rows of each trial, for rows grouped by trial (as the SQL files order them)."""
-    if not len(df):
+    run = np.asarray(trial_of_row)
+    if not len(run):
         return []
-    run = df["trial_id"].rle_id().to_numpy()
-    edges = np.r_[0, np.flatnonzero(np.diff(run)) + 1, len(run)]
+    edges = np.r_[0, np.flatnonzero(run[1:] != run[:-1]) + 1, len(run)]
     return [slice(a, b) for a, b in zip(edges[:-1], edges[1:])]
 
 
-def balance_regions(df, starts, forward, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
+def balance_regions(trials, k, body, mass: float, bin_size: float) -> tuple[dict, list[dict]]:
     """Per condition, the highest-density CoM region (mm, AP/ML from each trial's initial
-    support centroid) over all frames of standing trials (rows of standing_com.sql;
-    starts: start_centroids of start_points.sql's rows)."""
+    support centroid) over all frames of standing trials (standing_com's trials, k, body)."""
     regions, rows = {}, []
-    body = com_in_body_frame(df, starts, forward) if len(df) else np.empty((0, 2))
-    condition = df["condition"].to_numpy() if len(df) else np.array([])
-    for cond in dict.fromkeys(condition.tolist()):
-        g = df.filter(df["condition"] == cond)
-        pts = body[condition == cond]
+    condition_of = np.array(trials["condition"].to_list(), dtype=object)
+    for cond in dict.fromkeys(condition_of[np.unique(k)].tolist()):
+        in_cond = condition_of[k] == cond
+        pts = body[in_cond]
         r = highest_density_region(pts, mass, bin_size * 1e3)
         regions[cond] = r
-        rows.append({"condition": cond, "trials": g["trial_id"].n_unique(), "frames": len(pts), "mass": mass,
+        rows.append({"condition": cond, "trials": int(len(np.unique(k[in_cond]))), "frames": len(pts), "mass": mass,
                      "share_held": r["share"], "area_mm2": r["area"],
                      "centroid_ap_mm": r["centroid"][0], "centroid_ml_mm": r["centroid"][1],
                      "extent_ap_mm": r["extent"][0], "extent_ml_mm": r["extent"][1],

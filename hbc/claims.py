@@ -316,14 +316,14 @@ def gluteal_activation(without: dict, with_exo: dict) -> dict:
                 verdict=verdict(r["ci_low"], r["ci_high"], 0.0, -1, r["p_value"]), **r)
 
 
-def per_trial_com(df, forward, start_centroids) -> dict[str, tuple[str, int, np.ndarray]]:
-    """trial_id -> (condition, seed, CoM positions in mm, body frame) of rows of standing_com.sql."""
-    if not len(df):
-        return {}
-    body = analysis.com_in_body_frame(df, start_centroids, forward)
-    ids, conditions = df["trial_id"].to_list(), df["condition"].to_list()
-    return {ids[r.start]: (conditions[r.start], int(ids[r.start].rsplit("/", 1)[1]), body[r])
-            for r in analysis.trial_runs(df)}
+def per_trial_com(trials, k, body) -> dict[str, tuple[str, int, np.ndarray]]:
+    """trial_id -> (condition, seed, CoM positions in mm, body frame) from analysis.standing_com."""
+    ids, conditions = trials["trial_id"].to_list(), trials["condition"].to_list()
+    out = {}
+    for r in analysis.trial_runs(k):
+        j = int(k[r.start])
+        out[ids[j]] = (conditions[j], int(ids[j].rsplit("/", 1)[1]), body[r])
+    return out
 
 
 def per_trial_rms_pct(rows, groups: dict[str, list[str]]) -> dict[str, dict[str, float]]:

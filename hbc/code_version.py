@@ -10,6 +10,7 @@ formatting rerun nothing; any change to what the code does reruns the stage.
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 from pathlib import Path
 
@@ -58,6 +59,20 @@ def _normalised(source: str) -> str:
     return ast.dump(tree, annotate_fields=False)
 
 
+@functools.lru_cache(maxsize=None)
+def _module(path: Path, name: str, stamp: tuple) -> tuple[frozenset, str]:
+    """A module file's hbc imports and normalised source, parsed once per version of the file
+    (a Snakefile asks for the version of every rule's script, and they share modules)."""
+    source = path.read_text()
+    return frozenset(_imports(ast.parse(source), name, path.name == "__init__.py")), _normalised(source)
+
+
+def _parsed(name: str) -> tuple[frozenset, str]:
+    path = _module_file(name)
+    st = path.stat()
+    return _module(path, name, (st.st_mtime_ns, st.st_size))
+
+
 def modules_of(script: str | Path) -> list[str]:
     """Every hbc module a script (a workflow script or a module's file) depends on, sorted."""
     tree = ast.parse(Path(script).read_text())
@@ -67,8 +82,7 @@ def modules_of(script: str | Path) -> list[str]:
         if name in seen:
             continue
         seen.add(name)
-        path = _module_file(name)
-        todo += _imports(ast.parse(path.read_text()), name, path.name == "__init__.py")
+        todo += _parsed(name)[0]
     return sorted(seen)
 
 
@@ -76,7 +90,7 @@ def code_version(script: str | Path) -> str:
     """16 hex digits that change exactly when the hbc code the script runs changes."""
     h = hashlib.sha256()
     for name in modules_of(script):
-        h.update(f"{name}\0{_normalised(_module_file(name).read_text())}\0".encode())
+        h.update(f"{name}\0{_parsed(name)[1]}\0".encode())
         if name in DATA:
             folder, pattern = DATA[name]
             for f in sorted((PACKAGE / folder).glob(pattern)):

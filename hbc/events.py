@@ -98,3 +98,31 @@ def feet_slide(support_points: np.ndarray) -> tuple[float, float]:
         return float(np.linalg.norm(p[:, None] - p[None], axis=-1).max())
 
     return moved, (spread(xy[-1]) - spread(xy[0])) if len(xy) else 0.0
+
+
+PLANTED_HEIGHT = 0.005  # m above the point's start height: higher, the heel or toe has lifted
+STEP_DISTANCE = 0.01  # m between lift-off and touch-down that count as a step
+
+
+def slips_and_steps(support_points: np.ndarray, in_contact: np.ndarray) -> dict:
+    """Sliding told from stepping, over frames (n, m, 3) of the heel and toe points and their
+    contact flags (n, m). A point is planted when its foot touches the ground and the point is
+    within PLANTED_HEIGHT of its start height (a heel rolling up is not planted). Returns:
+    foot_slip, the largest horizontal distance (m) a point moved over one run of planted
+    frames (sliding on the floor); foot_step, the largest horizontal distance between a point's
+    last planted frame and its next (moved while lifted); foot_steps, how many such moves of a
+    point were STEP_DISTANCE or more."""
+    pts = np.asarray(support_points, float)
+    slip, step, steps = 0.0, 0.0, 0
+    if not len(pts):
+        return {"foot_slip": slip, "foot_step": step, "foot_steps": steps}
+    planted = np.asarray(in_contact, bool) & (pts[..., 2] - pts[0, :, 2] < PLANTED_HEIGHT)
+    for xy, down in zip(np.moveaxis(pts[..., :2], 1, 0), planted.T):
+        edges = np.flatnonzero(np.diff(np.r_[0, down.astype(np.int8), 0]))
+        first, last = edges[::2], edges[1::2] - 1  # each planted run: frames first..last
+        for a, b in zip(first, last):
+            slip = max(slip, float(np.linalg.norm(xy[a:b + 1] - xy[a], axis=-1).max()))
+        moves = np.linalg.norm(xy[first[1:]] - xy[last[:-1]], axis=-1)
+        step = max(step, float(moves.max(initial=0.0)))
+        steps += int((moves >= STEP_DISTANCE).sum())
+    return {"foot_slip": slip, "foot_step": step, "foot_steps": steps}

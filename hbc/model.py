@@ -65,15 +65,65 @@ def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
     return p.resolve()
 
 
+CONE = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
+CONTACT_OPTIONS = ("cone", "impratio", "noslip_iterations", "feet_condim")
+
+
+def contact_options(raw_profile: dict) -> dict:
+    """The profile's `contact:` settings (MuJoCo's friction cone, impratio and noslip
+    iterations, over what the model file sets), checked; {} when it has none."""
+    given = raw_profile.get("contact") or {}
+    where = f"profile {raw_profile.get('name')}: contact"
+    if not isinstance(given, dict) or set(given) - set(CONTACT_OPTIONS):
+        raise HbcError(f"{where} takes only {', '.join(CONTACT_OPTIONS)}, got {given!r}")
+    if "cone" in given and given["cone"] not in CONE:
+        raise HbcError(f"{where}.cone must be one of {', '.join(CONE)}, got {given['cone']!r}")
+    if "impratio" in given and not (isinstance(given["impratio"], (int, float)) and given["impratio"] >= 1):
+        raise HbcError(f"{where}.impratio must be a number >= 1, got {given['impratio']!r}")
+    if "noslip_iterations" in given and not (isinstance(given["noslip_iterations"], int)
+                                             and given["noslip_iterations"] >= 0):
+        raise HbcError(f"{where}.noslip_iterations must be an integer >= 0, got {given['noslip_iterations']!r}")
+    if "feet_condim" in given and given["feet_condim"] not in (1, 3, 4, 6):
+        raise HbcError(f"{where}.feet_condim must be 1, 3, 4 or 6, got {given['feet_condim']!r}")
+    return dict(given)
+
+
+def model_spec(raw_profile: dict, path=None, exo: Exoskeleton | None = None) -> mujoco.MjSpec:
+    """The model file a profile names, with the profile's contact settings and the hip
+    exoskeleton's actuators if given (the trial model and its rollout model both start here)."""
+    contact = contact_options(raw_profile)
+    spec = mujoco.MjSpec.from_file(str(model_xml_path(raw_profile, path)))
+    if "cone" in contact:
+        spec.option.cone = CONE[contact["cone"]]
+    if "impratio" in contact:
+        spec.option.impratio = float(contact["impratio"])
+    if "noslip_iterations" in contact:
+        spec.option.noslip_iterations = int(contact["noslip_iterations"])
+    if "feet_condim" in contact:  # torsional (4) and rolling (6) friction at the feet, as the geoms' friction gives
+        for name in raw_profile["bodies"]["feet"]:
+            body = spec.body(name)
+            if body is None:
+                raise HbcError(f"profile {raw_profile['name']}: no body named {name!r} for contact.feet_condim")
+            for geom in body.geoms:
+                geom.condim = int(contact["feet_condim"])
+    if exo is not None:
+        add_actuators(spec, raw_profile["hip_flexion"], exo)
+    return spec
+
+
+def contact_record(model: mujoco.MjModel) -> dict:
+    """The foot-floor contact solver settings a model runs with, for the records."""
+    cone = {int(v): k for k, v in CONE.items()}[int(model.opt.cone)]
+    return {"cone": cone, "impratio": float(model.opt.impratio), "noslip_iterations": int(model.opt.noslip_iterations),
+            "condim": sorted({int(c) for c in model.geom_condim})}
+
+
 def load_model(profile: str = "myofullbody", path=None, *, exo: Exoskeleton | None = None) -> mujoco.MjModel:
     """Compile the model a profile names, with the hip exoskeleton's actuators if given."""
     raw = load_profile_file(profile)
     xml = model_xml_path(raw, path)
     try:
-        spec = mujoco.MjSpec.from_file(str(xml))
-        if exo is not None:
-            add_actuators(spec, raw["hip_flexion"], exo)
-        model = spec.compile()
+        model = model_spec(raw, xml, exo).compile()
     except HbcError:
         raise
     except Exception as e:  # mujoco raises ValueError with multi-line messages

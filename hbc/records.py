@@ -37,6 +37,7 @@ TRIAL_SCHEMA = pa.schema([
     ("hand_touched", pa.bool_()), ("hand_touch_time", pa.float64()),
     ("fall_direction_deg", pa.float64()), ("fall_direction", pa.string()),
     ("foot_slide", pa.float64()), ("stance_spread_change", pa.float64()),
+    ("foot_slip", pa.float64()), ("foot_step", pa.float64()), ("foot_steps", pa.int64()),
     ("weakened_saturation", pa.float64()),
     ("wall_time", pa.float64()), ("sim_steps", pa.int64()), ("plans", pa.int64()),
     ("particles", pa.int64()), ("iterations", pa.int64()), ("horizon", pa.float64()),

@@ -19,9 +19,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from .exo import add_actuators
 from .mj import muscle_actuators, posed
-from .model import model_xml_path, profile_source
+from .model import model_spec, profile_source
 from .muscle import MuscleParams
 from .profile import Profile, load_profile_file, resolve
 
@@ -127,9 +126,7 @@ def _compile_welded(model: mujoco.MjModel, profile: Profile, exo, source: tuple)
                 and {model.eq_obj1id[e], model.eq_obj2id[e]} & weld]
 
     raw = load_profile_file(profile_source(model_name, profile_path))
-    spec = mujoco.MjSpec.from_file(str(model_xml_path(raw, model_path)))
-    if exo is not None:
-        add_actuators(spec, raw["hip_flexion"], exo)
+    spec = model_spec(raw, model_path, exo)
     for b in bodies:  # fix each welded body where the natural posture puts it
         parent = model.body_parentid[b]
         rel_quat, conj = np.zeros(4), np.zeros(4)

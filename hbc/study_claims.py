@@ -64,9 +64,7 @@ def claims_table(i, p) -> pl.DataFrame:
 
     # 4-6. CoM of the standing trials: sway convergence, balance region, forward lean
     quiet = [p.reference, *p.injured]
-    com_rows = database.run_sql_file(con, i.com_sql, {"settle": p.settle, "conditions": quiet})
-    starts = analysis.start_centroids(database.run_sql_file(con, i.start_sql, {"conditions": quiet}))
-    trials = claims.per_trial_com(com_rows, forward, starts) if len(com_rows) else {}
+    trials = claims.per_trial_com(*analysis.standing_com(con, i.com_sql, i.start_sql, p.settle, quiet, forward))
     ref_com = [c for cond, _, c in trials.values() if cond == p.reference and len(c) >= 4]
     halves = [claims.sway_halves(c) for c in ref_com]
     rows.append(claims.sway_convergence(np.array([h[0] for h in halves]), np.array([h[1] for h in halves])))

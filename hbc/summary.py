@@ -8,8 +8,8 @@ import json
 import numpy as np
 
 from . import records
-from .events import direction_class, fall_direction, fall_events, feet_slide
-from .model import Condition
+from .events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
+from .model import Condition, contact_record
 
 
 def trial_id(model: str, condition: str, seed: int) -> str:
@@ -66,7 +66,9 @@ def fall_measures(result, profile) -> dict:
             row["fall_direction_deg"], row["fall_direction"] = angle, direction_class(angle)
     # the feet's slide up to the first non-foot touch (the whole trial when nothing else touched)
     upto = len(f.time) if ev.first_touch_time is None else int(np.searchsorted(f.time, ev.first_touch_time, "right"))
-    row["foot_slide"], row["stance_spread_change"] = feet_slide(np.array(f.support_points[: max(upto, 1)]))
+    upto = max(upto, 1)
+    row["foot_slide"], row["stance_spread_change"] = feet_slide(np.array(f.support_points[:upto]))
+    row.update(slips_and_steps(np.array(f.support_points[:upto]), np.array(f.points_in_contact[:upto], bool)))
     return row
 
 
@@ -97,4 +99,5 @@ def frame_metadata(model, profile) -> dict:
         "support_points": [p.name for p in profile.support_points],
         "forward": [float(x) for x in profile.forward],
         "timestep": model.opt.timestep,
+        "contact": contact_record(model),
     }

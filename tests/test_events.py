@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from hbc.events import direction_class, fall_direction, fall_events, feet_slide
+from hbc.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
 
 T = np.arange(0, 3.0, 0.002)  # frames at 500 Hz
 STEPS = np.arange(0, 3.0, 0.001)  # physics steps at 1 kHz
@@ -93,3 +93,27 @@ def test_feet_slide_and_spread():
     assert moved == pytest.approx(0.3)
     assert spread == pytest.approx(np.hypot(0.5, 0.2) - np.hypot(0.2, 0.2))
     assert feet_slide(np.stack([start, start])) == (0.0, 0.0)
+
+
+def test_slips_told_from_steps():
+    n = 50
+    heel = np.zeros((n, 3))
+    toe = np.tile([0.2, 0.0, 0.0], (n, 1))
+    touching = np.ones((n, 2), bool)
+    heel[10:20, 0] = np.linspace(0.0, 0.03, 10)  # slides 3 cm on the floor ...
+    heel[20:, 0] = 0.03
+    heel[30:35, 2] = 0.04  # ... then lifts off and is set down 5 cm further on
+    heel[30:35, 0] = np.linspace(0.03, 0.08, 5)
+    heel[35:, 0] = 0.08
+    touching[30:35, 0] = False
+    got = slips_and_steps(np.stack([heel, toe], axis=1), touching)
+    assert got["foot_slip"] == pytest.approx(0.03)
+    assert got["foot_step"] == pytest.approx(0.05)
+    assert got["foot_steps"] == 1
+    # a heel that rolls up while its foot still touches is not planted: no slip counted
+    rolled = heel.copy()
+    rolled[30:35, 2] = 0.04
+    touching[:] = True
+    assert slips_and_steps(np.stack([rolled, toe], axis=1), touching)["foot_steps"] == 1
+    still = slips_and_steps(np.stack([toe, toe], axis=1), np.ones((n, 2), bool))
+    assert still == {"foot_slip": 0.0, "foot_step": 0.0, "foot_steps": 0}

@@ -47,3 +47,29 @@ def test_a_relative_model_path_with_dotdot_loads(ms_human_path, tmp_path, monkey
     rel = os.path.relpath(ms_human_path, tmp_path)
     assert rel.startswith("..")
     assert load_model("ms-human-700", rel).nu == 700
+
+
+def test_a_profiles_contact_settings_reach_the_trial_and_rollout_models(tmp_path):
+    from hbc.model import contact_record
+    from hbc.profile import load_profile_file
+    from hbc.rollout_model import rollout_model
+    from hbc.trial_setup import prepare
+
+    import yaml
+
+    raw = load_profile_file("myofullbody")
+    assert contact_record(load_model("myofullbody")) == {"cone": "pyramidal", "impratio": 1.0, "noslip_iterations": 0,
+                                                           "condim": [3]}
+    path = tmp_path / "firm.yaml"
+    firm_contact = {"cone": "elliptic", "impratio": 10, "noslip_iterations": 2, "feet_condim": 4}
+    path.write_text(yaml.safe_dump({**raw, "contact": firm_contact}))
+    s = prepare(None, None, None, None, str(path))
+    firm = {"cone": "elliptic", "impratio": 10.0, "noslip_iterations": 2, "condim": [3, 4]}
+    assert contact_record(s.model) == firm
+    assert contact_record(rollout_model(s.model, s.profile, 0.002, "welded", None, *s.source).model) == firm
+    for bad, what in (({"cone": "round"}, "contact.cone"), ({"impratio": 0.5}, "contact.impratio"),
+                      ({"friction": 2}, "contact takes only"),
+                      ({"feet_condim": 5}, "contact.feet_condim")):
+        path.write_text(yaml.safe_dump({**raw, "contact": bad}))
+        with pytest.raises(HbcError, match=what):
+            prepare(None, None, None, None, str(path))

@@ -110,7 +110,10 @@ def test_database_and_query(study):
         n = con.execute("SELECT count(*) FROM events").fetchone()[0]
         assert n == con.execute("SELECT count(DISTINCT trial_id) FROM frames").fetchone()[0] == 5
         # muscle_means: every trial, both periods, every recorded muscle
-        muscles = len(file_metadata(next((study / "results/frames").rglob("*.parquet")))["muscles"])
+        meta = file_metadata(next((study / "results/frames").rglob("*.parquet")))
+        muscles = len(meta["muscles"])
+        assert meta["contact"] == {"cone": "pyramidal", "impratio": 1.0, "noslip_iterations": 0,
+                                 "condim": [3]}  # as the model loads
         assert con.execute("SELECT count(DISTINCT trial_id), count(*) FROM muscle_means").fetchone() == (5, 5 * 2 * muscles)
     finally:
         os.chdir(cwd)
@@ -139,6 +142,8 @@ def test_events_say_what_each_trial_was(study):
                    "pelvis_touch_time", "hand_touched", "fall_direction", "foot_slide", "stance_spread_change"):
         assert column in events[0]
     assert all(e["foot_slide"] >= 0 for e in events)
+    trials = pq.read_table(study / "results/trials/condition=healthy/shard-0.parquet").to_pylist()
+    assert all(t["foot_slip"] >= 0 and t["foot_step"] >= 0 and t["foot_steps"] >= 0 for t in trials)
 
 
 def _edit_hbc(workdir, module, edit):

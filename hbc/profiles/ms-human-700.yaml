@@ -2,6 +2,8 @@
 name: ms-human-700
 model:
   path_env: HBC_MS_HUMAN_700    # default path, if --model-path is not given
+# contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
+#   settings over the model file's; absent: as the model loads (docs/status.md, the feet section)
 forward: [1, 0, 0]              # the body faces +x
 settings:                       # this model's own defaults (a user's --config/--set wins)
   planner:

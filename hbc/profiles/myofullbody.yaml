@@ -3,6 +3,8 @@ name: myofullbody
 model:
   package: musclemimic-models   # loaded with musclemimic_models.get_xml_path(<package_model>)
   package_model: myofullbody
+# contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
+#   settings over the model file's; absent: as the model loads (docs/status.md, the feet section)
 forward: [0, -1, 0]             # the body faces -y at the start
 bodies:
   head: head

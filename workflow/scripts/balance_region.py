@@ -11,9 +11,8 @@ snakemake = job_of(globals())
 i, o, p = snakemake.input, snakemake.output, snakemake.params
 forward = file_metadata(i.frames[0])["forward"]
 con = database.connect(i.trials, i.frames)
-rows = database.run_sql_file(con, i.sql, {"settle": p.settle, "conditions": list(p.conditions)})
-starts = analysis.start_centroids(database.run_sql_file(con, i.start_sql, {"conditions": list(p.conditions)}))
-regions, table = analysis.balance_regions(rows, starts, forward, p.mass, p.bin)
+com = analysis.standing_com(con, i.sql, i.start_sql, p.settle, list(p.conditions), forward)
+regions, table = analysis.balance_regions(*com, p.mass, p.bin)
 write_dataframe(o.table, pl.DataFrame(table))
 write_dataframe(o.data, pl.DataFrame(analysis.region_grid(regions)))
 figures.save(figures.balance_regions(regions, p.reference, p.mass), o.png, o.pdf)

@@ -1,6 +1,7 @@
 -- The starting heel and toe positions (the first frame's support points) of the standing
 -- trials of $conditions, one row a trial.
-SELECT f.trial_id, f.support_points AS start_points
+SELECT t.condition, f.trial_id, f.support_points AS start_points
 FROM frames f
 JOIN trials t USING (trial_id)
-WHERE f.frame = 0 AND t.outcome = 'stood' AND list_contains($conditions, t.condition);
+WHERE f.frame = 0 AND t.outcome = 'stood' AND list_contains($conditions, t.condition)
+ORDER BY t.condition, f.trial_id;
