@@ -71,7 +71,8 @@ CONTACT_OPTIONS = ("cone", "impratio", "noslip_iterations", "feet_condim")
 
 def contact_options(raw_profile: dict) -> dict:
     """The profile's `contact:` settings (MuJoCo's friction cone, impratio and noslip
-    iterations, over what the model file sets), checked; {} when it has none."""
+    iterations, and the feet geoms' condim, over what the model file sets), checked; {} when
+    it has none."""
     given = raw_profile.get("contact") or {}
     where = f"profile {raw_profile.get('name')}: contact"
     if not isinstance(given, dict) or set(given) - set(CONTACT_OPTIONS):

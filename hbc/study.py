@@ -99,7 +99,7 @@ def check_study(study: dict, config_files=()) -> dict:
     any job starts (ConfigError, one line). Returns the model's raw profile."""
     from .config import merged, read_yaml
     from .events import MIN_DURATION
-    from .model import load_model, model_xml_path
+    from .model import contact_options, load_model, model_xml_path
     from .profile import load_profile_file
 
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
@@ -117,6 +117,7 @@ def check_study(study: dict, config_files=()) -> dict:
             raise ConfigError(f"analysis.quiet_conditions: no condition named {c!r}")
     raw = load_profile_file(study["model"])
     model_xml_path(raw, study.get("model_path"))
+    contact_options(raw)
     exo = study.get("exoskeleton")
     muscle_names, body_names = set(), set()
     for name, spec in conditions.items():
