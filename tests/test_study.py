@@ -85,3 +85,36 @@ def test_paired_push_test_without_discordant_pairs_or_with_one_pair():
     assert s["mcnemar_p"] == 1.0 and s["standing_gain_mean"] == 0.0 and np.isnan(s["standing_gain_low"])
     s = analysis.paired_outcomes([_pair("diverged", 1.0, "fell", 2.0), _pair("fell", 1.0, "fell", 1.5)])
     assert (s["neither"], s["only_with"], s["only_without"]) == (2, 0, 0)
+
+
+def test_standing_com_is_each_trials_com_in_its_own_body_frame():
+    import duckdb
+    import polars as pl
+
+    from pathlib import Path
+
+    sql = Path(__file__).resolve().parents[1] / "workflow/sql"
+    con = duckdb.connect()
+    square = [0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.1, 0.0, 0.2, 0.1, 0.0]  # heel/toe points, centroid (0.1, 0.05)
+    con.register("trials", pl.DataFrame({"trial_id": ["m/a/1", "m/b/1", "m/a/2"], "condition": ["a", "b", "a"],
+                                         "outcome": ["stood", "stood", "fell"]}).to_arrow())
+    frames = pl.DataFrame({"trial_id": ["m/b/1"] * 3 + ["m/a/1"] * 3 + ["m/a/2"] * 2, "frame": [0, 1, 2, 0, 1, 2, 0, 1],
+                           "time": [0.0, 0.5, 1.0] * 2 + [0.0, 0.5],
+                           "com_x": [0.1, 0.11, 0.12, 1.1, 1.1, 1.13, 0.0, 0.0],
+                           "com_y": [0.05, 0.05, 0.04, 0.05, 0.07, 0.05, 0.0, 0.0],
+                           "support_points": [[x + (1.0 if k in (3, 4, 5) else 0.0) * (i % 3 == 0) for i, x in
+                                               enumerate(square)] for k in range(8)]})
+    con.register("frames", frames.to_arrow())
+    trials, k, body = analysis.standing_com(con, sql / "standing_com.sql", sql / "start_points.sql", 0.5, ["a", "b"],
+                                            [0, -1, 0])
+    # one row per standing trial, by condition; the fallen trial is left out
+    assert trials.rows() == [(0, "m/a/1", "a"), (1, "m/b/1", "b")]
+    assert k.tolist() == [0, 0, 1, 1]
+    # facing -y: anterior is -y, left is +x; trial a/1 stands 1 m further along x
+    centroid = {0: (1.1, 0.05), 1: (0.1, 0.05)}
+    xy = frames.filter(pl.col("time") >= 0.5, pl.col("trial_id") != "m/a/2").sort("trial_id", "frame")
+    want = [analysis.to_body_frame(np.array([x, y]), centroid[j], [0, -1, 0]) * 1e3
+            for j, x, y in zip(k, xy["com_x"], xy["com_y"])]
+    np.testing.assert_allclose(body, np.array(want), atol=1e-9)
+    regions, rows = analysis.balance_regions(trials, k, body, 0.5, 0.002)
+    assert [(r["condition"], r["trials"], r["frames"]) for r in rows] == [("a", 1, 2), ("b", 1, 2)]
