@@ -162,9 +162,8 @@ def standing_com(con, com_sql, start_sql, settle: float, conditions: list[str], 
     starts = start_centroids(starts_df)
     trials = starts_df.select("condition", "trial_id").unique("trial_id", maintain_order=True)
     trials = trials.filter(pl.col("trial_id").is_in(list(starts)))  # a trial without start points has no frame
-    trials = trials.with_columns(k=pl.int_range(pl.len(), dtype=pl.Int32),
-                                 ox=pl.Series([float(starts[t][1][0]) for t in trials["trial_id"]], dtype=pl.Float64),
-                                 oy=pl.Series([float(starts[t][1][1]) for t in trials["trial_id"]], dtype=pl.Float64))
+    origin = np.array([starts[t][1] for t in trials["trial_id"]], float).reshape(-1, 2)
+    trials = trials.with_columns(k=pl.int_range(pl.len(), dtype=pl.Int32), ox=origin[:, 0], oy=origin[:, 1])
     con.register("start_origins", trials.select("k", "trial_id", "ox", "oy").to_arrow())
     ap, ml = body_axes(forward)
     axes = {"ax": float(ap[0]), "ay": float(ap[1]), "lx": float(ml[0]), "ly": float(ml[1])}
@@ -174,7 +173,7 @@ def standing_com(con, com_sql, start_sql, settle: float, conditions: list[str], 
         con.unregister("start_origins")
     k = np.asarray(rows["k"], np.int64)
     body = np.stack([np.asarray(rows["ap_mm"], float), np.asarray(rows["ml_mm"], float)], axis=-1)
-    return trials.select("k", "trial_id", "condition"), k, body.reshape(-1, 2)
+    return trials.select("k", "trial_id", "condition"), k, body
 
 
 def trial_runs(trial_of_row) -> list[slice]:
