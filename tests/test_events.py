@@ -114,6 +114,7 @@ def test_slips_told_from_steps():
     rolled = heel.copy()
     rolled[30:35, 2] = 0.04
     touching[:] = True
-    assert slips_and_steps(np.stack([rolled, toe], axis=1), touching)["foot_steps"] == 1
+    got = slips_and_steps(np.stack([rolled, toe], axis=1), touching)
+    assert got["foot_slip"] == pytest.approx(0.03) and got["foot_steps"] == 1
     still = slips_and_steps(np.stack([toe, toe], axis=1), np.ones((n, 2), bool))
     assert still == {"foot_slip": 0.0, "foot_step": 0.0, "foot_steps": 0}
