@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 
 from . import controllers
+from .config import apply_overrides
 from .runner import run_seed
 from .trial import seeded_start
 from .trial_setup import prepare
@@ -56,9 +57,8 @@ def measure(model_name: str, values: dict | None = None, model_path=None, profil
     }
 
 
-def run_bench(model_name, values=None, model_path=None, profile_path=None, duration=5.0, seed=0):
-    r = measure(model_name, values, model_path, profile_path, duration, seed)
-    print(f"model {r['model']}: {r['particles']} particles x {r['rollout_steps']} steps of "
+def _report(r: dict, label: str) -> None:
+    print(f"{label}model {r['model']}: {r['particles']} particles x {r['rollout_steps']} steps of "
           f"{r['rollout_timestep'] * 1000:.1f} ms, {r['threads']} threads on {r['cpus']} CPUs")
     print(f"raw batched stepping     {r['raw_steps_per_s']:10.0f} steps/s   (the rollout's controls replayed)")
     print(f"rollouts (ctrl + cost)   {r['rollout_steps_per_s']:10.0f} steps/s   ratio {r['rollout_ratio']:.3f}")
@@ -66,4 +66,19 @@ def run_bench(model_name, values=None, model_path=None, profile_path=None, durat
           f"{r['trial_cpu_s']:.1f} CPU s -> {r['sim_s_per_cpu_core_s']:.4f} sim s per CPU-core-s "
           f"({r['sim_s_per_wall_core_s']:.4f} per wall-core-s)")
     print(f"peak resident memory     {r['peak_rss_mib']:10.0f} MiB")
+
+
+def run_bench(model_name, values=None, model_path=None, profile_path=None, duration=5.0, seed=0, against=None):
+    """against: KEY=VALUE settings of a second configuration (the old defaults, say), measured
+    in the same run, first, and compared."""
+    base = None
+    if against:
+        base = measure(model_name, apply_overrides(values or {}, against), model_path, profile_path, duration, seed)
+        _report(base, f"against ({' '.join(against)}): ")
+    r = measure(model_name, values, model_path, profile_path, duration, seed)
+    _report(r, "these settings: " if against else "")
+    if base is not None:
+        print(f"speed-up                 {r['sim_s_per_cpu_core_s'] / base['sim_s_per_cpu_core_s']:.2f}x sim s per "
+              f"CPU-core-s, {r['rollout_steps_per_s'] / base['rollout_steps_per_s']:.2f}x rollout steps/s")
+        r["against"] = base
     return r

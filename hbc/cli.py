@@ -45,6 +45,9 @@ def parser() -> argparse.ArgumentParser:
     _common(b)
     b.add_argument("--duration", type=float, default=5.0, help="simulated seconds of the trial measured")
     b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--against", action="append", metavar="KEY=VALUE",
+                   help="a setting of a second configuration measured first in the same run and compared "
+                        "(e.g. the old defaults: planner.rollout_arms=moving)")
     q = sub.add_parser("query", help="run SQL on the study's views trials, frames, events; print a table")
     q.add_argument("sql", help='e.g. "SELECT condition, avg(fall_duration) FROM events GROUP BY ALL"')
     q.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
@@ -175,7 +178,9 @@ def main(argv=None) -> int:
             check_duration(args.duration)
             check_seed(args.seed)
 
-            run_bench(args.model, values, args.model_path, args.profile, args.duration, args.seed)
+            if args.against:
+                config_from_dict(apply_overrides(values, args.against))
+            run_bench(args.model, values, args.model_path, args.profile, args.duration, args.seed, args.against)
     except HbcError as e:
         print(f"hbc: error: {e}", file=sys.stderr)
         return 2

@@ -27,10 +27,14 @@ class BalanceState:
 
 def support_point_positions(profile: Profile, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
     """(n, m, 3) world positions of the profile's support points from body poses."""
-    bodies = np.array([p.body for p in profile.support_points])
-    local = np.stack([p.pos for p in profile.support_points])  # (m, 3)
+    bodies, local = profile.support_bodies, profile.support_local
     rot = xmat[:, bodies].reshape(len(xmat), len(bodies), 3, 3)
     return xpos[:, bodies] + np.einsum("nmij,mj->nmi", rot, local)
+
+
+def _norm(x: np.ndarray) -> np.ndarray:
+    """np.linalg.norm(x, axis=-1), the same sums, without its dispatch (called every rollout step)."""
+    return np.sqrt(np.add.reduce(x * x, axis=-1))
 
 
 def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity) -> BalanceState:
@@ -47,18 +51,18 @@ class BalanceCost:
         self.weights = weights
         self.standing_height = standing_height  # head-to-feet height of the natural posture
         self.w = np.array([getattr(weights, t) for t in TERMS])
+        self.imitation_ref = profile.q_ref[profile.imitation_qpos]
 
     def terms(self, s: BalanceState) -> dict[str, np.ndarray]:
         feet_z = s.support_points[..., 2].mean(axis=-1)
         height = np.abs((s.head[:, 2] - feet_z) - self.standing_height)
         t = s.head - s.pelvis
-        t = t / np.maximum(np.linalg.norm(t, axis=-1, keepdims=True), 1e-12)
+        t = t / np.maximum(_norm(t)[:, None], 1e-12)
         rotation = 1.0 - t[:, 2]
         centre = s.support_points[..., :2].mean(axis=-2)
-        com_position = np.linalg.norm(s.com[:, :2] - centre, axis=-1)
-        com_velocity = np.linalg.norm(s.com_velocity, axis=-1)
-        idx = self.profile.imitation_qpos
-        imitation = np.linalg.norm(s.qpos[:, idx] - self.profile.q_ref[idx], axis=-1)
+        com_position = _norm(s.com[:, :2] - centre)
+        com_velocity = _norm(s.com_velocity)
+        imitation = _norm(s.qpos[:, self.profile.imitation_qpos] - self.imitation_ref)
         return dict(height=height, rotation=rotation, com_position=com_position,
                     com_velocity=com_velocity, imitation=imitation)
 

@@ -242,7 +242,7 @@ def push_curves(rates: list[dict], fits: list[dict]):
 
     directions = sorted({r["direction"] for r in rates})
     fig, axes = plt.subplots(1, len(directions), figsize=(4.2 * len(directions), 3.6), squeeze=False)
-    label = {"none": "no device", "optimised": "exoskeleton"}
+    label = {"none": "no device", "optimised": "exoskeleton (tuned)", "fixed": "exoskeleton (given gains)"}
     for ax, direction in zip(axes[0], directions):
         here = [r for r in rates if r["direction"] == direction]
         span = np.linspace(0, 1.1 * max(r["impulse"] for r in here), 200)

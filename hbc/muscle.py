@@ -64,6 +64,13 @@ class MuscleParams:
     def bias_curve(self) -> "_Curve":
         return _Curve.of(self, self.biasprm)
 
+    @functools.cached_property
+    def curves_share_length(self) -> bool:
+        """Whether gain and bias normalise lengths alike (the same range rows, as MuJoCo's
+        <muscle> writes them), so one normalised length serves both."""
+        g, b = self.gain_curve, self.bias_curve
+        return all(np.array_equal(getattr(g, k), getattr(b, k)) for k in ("lo", "lr0", "inv_l0"))
+
     def peak_force(self, prm: np.ndarray | None = None) -> np.ndarray:
         prm = self.gainprm if prm is None else prm
         force = prm[:, 2]
@@ -84,9 +91,12 @@ class _Curve:
     inv_right: np.ndarray  # 1 / (b - 1), b = (1 + lmax) / 2
     b: np.ndarray
     fvmax: np.ndarray
+    y: np.ndarray  # fvmax - 1
     inv_y: np.ndarray  # 1 / (fvmax - 1)
     force: np.ndarray  # peak force
     fpmax_force: np.ndarray  # fpmax · peak force
+    neg_force: np.ndarray  # −force and −fpmax·force: the curves' forces pull
+    neg_fpmax_force: np.ndarray
 
     @classmethod
     def of(cls, params: "MuscleParams", prm: np.ndarray) -> "_Curve":
@@ -98,8 +108,8 @@ class _Curve:
         return cls(lo=lo, lr0=lr[:, 0], inv_l0=1 / np.maximum(MINVAL, l0),
                    inv_vmax_l0=1 / np.maximum(MINVAL, l0 * prm[:, 6]), lmin=prm[:, 4], lmax=prm[:, 5],
                    inv_left=1 / np.maximum(MINVAL, 1 - a), inv_right=1 / np.maximum(MINVAL, b - 1), b=b,
-                   fvmax=prm[:, 8], inv_y=1 / np.maximum(MINVAL, prm[:, 8] - 1), force=force,
-                   fpmax_force=prm[:, 7] * force)
+                   fvmax=prm[:, 8], y=prm[:, 8] - 1, inv_y=1 / np.maximum(MINVAL, prm[:, 8] - 1), force=force,
+                   fpmax_force=prm[:, 7] * force, neg_force=-force, neg_fpmax_force=-(prm[:, 7] * force))
 
     def length(self, length):
         return self.lo + (length - self.lr0) * self.inv_l0
@@ -112,32 +122,35 @@ def force_length(L: np.ndarray, lmin, lmax, inv_left=None, inv_right=None) -> np
     if inv_left is None:
         inv_left = 1 / np.maximum(MINVAL, 1 - 0.5 * (lmin + 1))
         inv_right = 1 / np.maximum(MINVAL, 0.5 * (1 + lmax) - 1)
-    u = np.where(L < 1, (1 - L) * inv_left, (L - 1) * inv_right)
+    d = L - 1
+    u = np.abs(d) * np.where(d < 0, inv_left, inv_right)  # 1 − L is −(L − 1) exactly
     return np.where(u <= 1, 1 - 0.5 * u * u, 0.5 * np.square(np.maximum(2 - u, 0.0)))
 
 
-def force_velocity(V: np.ndarray, fvmax: np.ndarray, inv_y=None) -> np.ndarray:
-    y = fvmax - 1
+def force_velocity(V: np.ndarray, fvmax: np.ndarray, inv_y=None, y=None) -> np.ndarray:
+    y = fvmax - 1 if y is None else y
     inv_y = 1 / np.maximum(MINVAL, y) if inv_y is None else inv_y
     # lengthening side saturates at fvmax once V > y
     return np.where(V <= 0, np.square(np.maximum(V + 1, 0.0)), fvmax - np.square(y - np.minimum(V, y)) * inv_y)
 
 
-def gain(params: MuscleParams, length: np.ndarray, velocity: np.ndarray) -> np.ndarray:
-    """Active force per unit activation (negative), like mju_muscleGain."""
+def gain(params: MuscleParams, length: np.ndarray, velocity: np.ndarray, L: np.ndarray | None = None) -> np.ndarray:
+    """Active force per unit activation (negative), like mju_muscleGain. L: the normalised
+    length on the gain curve, if already known."""
     c = params.gain_curve
-    fl = force_length(c.length(length), c.lmin, c.lmax, c.inv_left, c.inv_right)
-    fv = force_velocity(velocity * c.inv_vmax_l0, c.fvmax, c.inv_y)
-    return -c.force * fl * fv
+    fl = force_length(c.length(length) if L is None else L, c.lmin, c.lmax, c.inv_left, c.inv_right)
+    fv = force_velocity(velocity * c.inv_vmax_l0, c.fvmax, c.inv_y, c.y)
+    return c.neg_force * fl * fv
 
 
-def bias(params: MuscleParams, length: np.ndarray) -> np.ndarray:
-    """Passive force (negative), like mju_muscleBias, from biasprm."""
+def bias(params: MuscleParams, length: np.ndarray, L: np.ndarray | None = None) -> np.ndarray:
+    """Passive force (negative), like mju_muscleBias, from biasprm. L: the normalised length on
+    the bias curve, if already known."""
     c = params.bias_curve
-    L = c.length(length)
+    L = c.length(length) if L is None else L
     x = (L - 1) * c.inv_right
     passive = np.where(L <= c.b, 0.5 * x * x, 0.5 + (L - c.b) * c.inv_right)
-    return np.where(L <= 1, 0.0, -c.fpmax_force * passive)
+    return np.where(L <= 1, 0.0, c.neg_fpmax_force * passive)
 
 
 def _sigmoid(x: np.ndarray) -> np.ndarray:
@@ -146,10 +159,8 @@ def _sigmoid(x: np.ndarray) -> np.ndarray:
 
 
 def time_constants(params: MuscleParams, act: np.ndarray):
-    a = np.clip(act, 0.0, 1.0)
-    tau_act = params.dynprm[:, 0] * (0.5 + 1.5 * a)
-    tau_deact = params.dynprm[:, 1] / (0.5 + 1.5 * a)
-    return tau_act, tau_deact
+    s = 0.5 + 1.5 * np.clip(act, 0.0, 1.0)
+    return params.dynprm[:, 0] * s, params.dynprm[:, 1] / s
 
 
 def dynamics(params: MuscleParams, ctrl: np.ndarray, act: np.ndarray) -> np.ndarray:
@@ -169,10 +180,11 @@ def demanded_activation(params: MuscleParams, force, length, velocity) -> np.nda
     the muscle cannot deliver the force (it is saturated); inf where it has no active force
     at all (zero gain: a capacity scaled to 0, or a length outside its force-length curve)
     and the force asks for more pull than its passive force gives."""
-    g = gain(params, length, velocity)
-    b = bias(params, length)
-    safe = np.where(g < -MINVAL, g, -1.0)
-    return np.where(g < -MINVAL, (force - b) / safe, np.where(force < b, np.inf, 0.0))
+    L = params.gain_curve.length(length)
+    g = gain(params, length, velocity, L)
+    b = bias(params, length, L if params.curves_share_length else None)
+    active = g < -MINVAL
+    return np.where(active, (force - b) / np.where(active, g, -1.0), np.where(force < b, np.inf, 0.0))
 
 
 def bounded_activation(demanded) -> np.ndarray:

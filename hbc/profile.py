@@ -7,6 +7,7 @@ compiled model turns names into ids and fails on the first name the model lacks.
 from __future__ import annotations
 
 import fnmatch
+import functools
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -90,6 +91,15 @@ class Profile:
     @property
     def nz(self) -> int:
         return len(self.planned_joints)
+
+    @functools.cached_property
+    def support_bodies(self) -> np.ndarray:
+        return np.array([p.body for p in self.support_points])
+
+    @functools.cached_property
+    def support_local(self) -> np.ndarray:
+        """(m, 3) each support point in its body's frame."""
+        return np.stack([p.pos for p in self.support_points])
 
     def muscle_ids(self, group: str, side: str | None = None) -> np.ndarray:
         sides = self.muscle_groups[group]

@@ -23,7 +23,8 @@ from .analysis import wilson
 from .claims import Z_ALPHA as Z95
 from .errors import ConfigError
 
-DEVICES = {"none": "off", "optimised": "exo"}
+# no device; the tuned gains (results/exo/best_gains.json); the gains of the section's `exo:`
+DEVICES = {"none": "off", "optimised": "exo", "fixed": "fixed"}
 
 
 def condition_name(device: str, direction: str, level: int) -> str:
@@ -39,6 +40,8 @@ def curve_conditions(spec: dict) -> dict[str, dict]:
         c = {"trials": int(spec["trials"]), "seed_key": "push_curve", "push": push}
         if r["device"] == "optimised":
             c["exo"] = "optimised"
+        elif r["device"] == "fixed":
+            c["exo"] = dict(spec["exo"])
         out[r["condition"]] = c
     return out
 
@@ -49,12 +52,17 @@ def with_push_curve(study: dict) -> dict:
     spec = study.get("push_curve")
     if not spec:
         return study
+    devices = spec.get("devices", ["none"])
+    if "optimised" in devices and not study.get("exoskeleton"):
+        raise ConfigError("push_curve.devices has 'optimised' but the config has no exoskeleton section")
+    if "fixed" in devices and not isinstance(spec.get("exo"), dict):
+        raise ConfigError("push_curve.devices has 'fixed' but push_curve.exo (the device's gains) is missing")
+    if len(set(devices) - {"none"}) > 1:
+        raise ConfigError(f"push_curve.devices: at most one device beside none, got {devices}")
     added = curve_conditions(spec)
     taken = sorted(set(added) & set(study["conditions"]))
     if taken:
         raise ConfigError(f"push_curve: condition {taken[0]!r} is also in conditions (rename it)")
-    if "optimised" in spec.get("devices", []) and not study.get("exoskeleton"):
-        raise ConfigError("push_curve.devices has 'optimised' but the config has no exoskeleton section")
     return {**study, "conditions": {**study["conditions"], **added}}
 
 
@@ -93,7 +101,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
     """Per direction (and over all directions pooled, "all"): the threshold impulse of each
     device with its 95 % interval, and the shift with − without with its interval and the
     likelihood-ratio p-value of the device terms (b2 = b3 = 0). Rows: direction, device
-    ('none', 'optimised' or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, note."""
+    ('none', the device, or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, note."""
     import warnings
 
     import statsmodels.api as sm
@@ -106,7 +114,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
         devices = sorted({t["device"] for t in rows})
         y = np.array([bool(t["stood"]) for t in rows], float)
         imp = np.array([t["impulse"] for t in rows], float)
-        exo = np.array([t["device"] == "optimised" for t in rows], float)
+        exo = np.array([t["device"] != "none" for t in rows], float)
         both = len(devices) == 2
         X = np.column_stack([np.ones_like(imp), imp, exo, imp * exo]) if both else np.column_stack([np.ones_like(imp), imp])
         base = {"direction": direction, "trials": len(rows)}
@@ -128,7 +136,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             params, cov = np.r_[params, 0.0, 0.0], np.pad(cov, (0, 2))
         thresholds = {}
         for device in devices:
-            e = 1.0 if device == "optimised" else 0.0
+            e = 0.0 if device == "none" else 1.0
             x, g = _threshold(params, e)
             se = float(np.sqrt(g @ cov @ g))
             thresholds[device] = (x, g)
@@ -136,7 +144,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
                         "ci_high": float(x + Z95 * se), "p_value": math.nan,
                         "slope": float(params[1] + params[3] * e), "note": note})
         if both:
-            (x0, g0), (x1, g1) = thresholds["none"], thresholds["optimised"]
+            (x0, g0), (x1, g1) = thresholds["none"], next(v for d, v in thresholds.items() if d != "none")
             g = g1 - g0
             se = float(np.sqrt(g @ cov @ g))
             reduced = sm.Logit(y, X[:, :2]).fit(disp=0, maxiter=200)

@@ -19,6 +19,13 @@ _BAD_WARNINGS = [int(w) for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWa
                                   mujoco.mjtWarning.mjWARN_BADQACC)]
 
 
+def _index(ids: np.ndarray) -> np.ndarray | slice:
+    """ids as a slice when they are a contiguous ascending run."""
+    if len(ids) and np.array_equal(ids, np.arange(ids[0], ids[0] + len(ids))):
+        return slice(int(ids[0]), int(ids[0]) + len(ids))
+    return ids
+
+
 class Rollouts:
     def __init__(self, model: mujoco.MjModel, profile: Profile, config: HbcConfig, cost: BalanceCost,
                  exo: ExoPolicy | None = None, believed=None):
@@ -34,7 +41,8 @@ class Rollouts:
         self.qpos, self.act, self.ctrl = b.bind("qpos"), b.bind("act"), b.bind("ctrl")
         self.length, self.velocity = b.bind("actuator_length"), b.bind("actuator_velocity")
         self.xpos, self.xmat, self.com = b.bind("xpos"), b.bind("xmat"), b.bind("subtree_com")
-        self.ids, self.act_adr = self.controller.ids, self.controller.act_adr
+        # as slices where contiguous (every actuator a muscle): views, not copies, every step
+        self.ids, self.act_adr = _index(self.controller.ids), _index(self.controller.act_adr)
         self.exo = exo
         if exo is not None:
             self.qvel, self.cvel = b.bind("qvel"), b.bind("cvel")

@@ -127,6 +127,10 @@ def _compile_welded(model: mujoco.MjModel, profile: Profile, exo, source: tuple)
 
     raw = load_profile_file(profile_source(model_name, profile_path))
     spec = model_spec(raw, model_path, exo)
+    # geoms that neither collide nor guide a tendon do nothing in a rollout (masses and
+    # inertias compile the same; trajectories are bit-identical) but cost every step and make
+    # each delete below slower
+    spec.discard_visual()
     for b in bodies:  # fix each welded body where the natural posture puts it
         parent = model.body_parentid[b]
         rel_quat, conj = np.zeros(4), np.zeros(4)

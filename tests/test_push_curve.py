@@ -26,6 +26,21 @@ def test_a_section_becomes_conditions_with_one_seed_key():
                                     "push_curve": SPEC})
 
 
+def test_a_device_of_given_gains_goes_into_its_conditions():
+    gains = {"kp_e": 118.5, "kd_e": 9.5, "kp_t": 197.8, "w": 0.31, "torque_limit": 60.0}
+    spec = {**SPEC, "devices": ["none", "fixed"], "exo": gains}
+    conditions = push_curve.with_push_curve({"conditions": {}, "push_curve": spec})["conditions"]
+    assert conditions["curve_fixed_left_1"]["exo"] == gains and "exo" not in conditions["curve_off_left_1"]
+    with pytest.raises(ConfigError, match="push_curve.exo"):
+        push_curve.with_push_curve({"conditions": {}, "push_curve": {**SPEC, "devices": ["none", "fixed"]}})
+    with pytest.raises(ConfigError, match="at most one device"):
+        push_curve.with_push_curve({"conditions": {}, "exoskeleton": {"device": {}},
+                                    "push_curve": {**spec, "devices": ["none", "fixed", "optimised"]}})
+    # the fit treats it as the device against none
+    rows = {r["device"]: r for r in push_curve.fit_curves(_trials({"none": 18.0, "fixed": 22.0}))}
+    assert rows["fixed"]["ci_low"] < 22.0 < rows["fixed"]["ci_high"] and rows["shift"]["ci_low"] > 0
+
+
 def _trials(thresholds, slope=0.6, per_level=150, levels=(10, 14, 18, 22, 26, 30), seed=0):
     rng = np.random.default_rng(seed)
     rows = []

@@ -47,6 +47,14 @@ def test_welded_arms_keep_the_legs_and_trunk_as_the_trial_has_them(injured):
     mujoco.mj_forward(m, d)
     np.testing.assert_allclose(d.subtree_com[0], data.subtree_com[0], atol=1e-9)
     np.testing.assert_allclose(d.qpos, data.qpos[rm.qpos])
+    # every geom that can collide is there and the visual ones are gone; every body keeps its
+    # mass and inertia
+    def colliding(model):
+        return int(((model.geom_contype != 0) | (model.geom_conaffinity != 0)).sum())
+    assert colliding(m) == colliding(s.model) and m.ngeom < s.model.ngeom and m.nmesh == 0
+    trial_body = [s.model.body(m.body(b).name).id for b in range(m.nbody)]
+    np.testing.assert_array_equal(m.body_mass, s.model.body_mass[trial_body])
+    np.testing.assert_array_equal(m.body_inertia, s.model.body_inertia[trial_body])
 
 
 def test_moving_arms_are_the_trial_model_itself(injured):

@@ -102,7 +102,10 @@ properties:
         type: array
         minItems: 1
         default: [none]
-        items: {enum: [none, optimised]}
+        items: {enum: [none, optimised, fixed]}
+      exo:
+        type: object
+        description: the gains and settings of the `fixed` device (hbc/exo.py), e.g. a tuning's best_gains.json
   baselines:
     type: object
     additionalProperties: false

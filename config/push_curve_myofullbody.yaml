@@ -1,0 +1,30 @@
+# A measured push-recovery curve on MyoFullBody (issue 18): one 0.2 s push at the pelvis at
+# 1 s, forward (the body's own forward), at four forces, without and with the exoskeleton at
+# the gains the default study's tuning found (results/exo/best_gains.json of the default
+# study run on 2026-12-14), the same 10 seeds at every level and for both devices: 80 trials
+# of 3 s, about 30 CPU-minutes. The levels span "almost all stand" to "almost all fall" as
+# three 80-250 N pushes did (docs/status.md).
+# snakemake --cores 2 --config study=config/push_curve_myofullbody.yaml -- results/tables/push_curve.csv
+model: myofullbody
+model_path: null
+base_seed: 2026
+duration: 3.0
+trials_per_shard: 2
+threads_per_trial: 1
+settings: {}
+conditions:
+  healthy: {trials: 1}
+push_curve:
+  levels:
+    - {force: 60.0, duration: 0.2}
+    - {force: 100.0, duration: 0.2}
+    - {force: 140.0, duration: 0.2}
+    - {force: 180.0, duration: 0.2}
+  trials: 10
+  time: 1.0
+  directions: [forward]
+  devices: [none, fixed]
+  exo: {kp_e: 118.504798412323, kd_e: 9.502143859863281, kp_t: 197.79168367385864, w: 0.3138517439365387,
+        kd_t: 20.0, torque_limit: 60.0, tilt_sigma: 0.03, tilt_range: 0.3}
+analysis:
+  settle_time: 0.5
