@@ -2,8 +2,8 @@
 # 1 s, forward (the body's own forward), at four forces, without and with the exoskeleton at
 # the gains the default study's tuning found (results/exo/best_gains.json of the default
 # study run on 2026-12-14), the same 10 seeds at every level and for both devices: 80 trials
-# of 3 s, about 30 CPU-minutes. The levels span "almost all stand" to "almost all fall" as
-# three 80-250 N pushes did (docs/status.md).
+# of 3 s, about 40 CPU-minutes. The levels were picked after single forward pushes of 100 N
+# and 140 N felled 2 of 2 seeds each (first guesses, stopped), to span the threshold.
 # snakemake --cores 2 --config study=config/push_curve_myofullbody.yaml -- results/tables/push_curve.csv
 model: myofullbody
 model_path: null
@@ -16,10 +16,10 @@ conditions:
   healthy: {trials: 1}
 push_curve:
   levels:
-    - {force: 60.0, duration: 0.2}
-    - {force: 100.0, duration: 0.2}
-    - {force: 140.0, duration: 0.2}
-    - {force: 180.0, duration: 0.2}
+    - {force: 40.0, duration: 0.2}
+    - {force: 65.0, duration: 0.2}
+    - {force: 90.0, duration: 0.2}
+    - {force: 115.0, duration: 0.2}
   trials: 10
   time: 1.0
   directions: [forward]

@@ -65,6 +65,9 @@ class PlannerConfig:
     # posture (hbc/rollout_model.py; on MyoFullBody 1.9x the simulated seconds per CPU second,
     # 19 of 20 seeds standing against 18 of 20, docs/status.md); "moving": the trial's model
     rollout_arms: str = "welded"
+    # seconds the horizon's last state is scored as if held, its CoM moved to its capture point
+    # (CoM + v·sqrt(z/g)): a terminal term for a shorter horizon; 0, the paper's cost alone
+    terminal_time: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -120,6 +123,7 @@ class HbcConfig:
             (p.execute in EXECUTE, "planner.execute", f"must be {' or '.join(EXECUTE)}", p.execute),
             (p.rollout_arms in ROLLOUT_ARMS, "planner.rollout_arms", f"must be {' or '.join(ROLLOUT_ARMS)}",
              p.rollout_arms),
+            (p.terminal_time >= 0, "planner.terminal_time", "must be >= 0", p.terminal_time),
             (p.replan_tolerance > 0, "planner.replan_tolerance", "must be > 0", p.replan_tolerance),
             (p.replan_velocity_tolerance > 0, "planner.replan_velocity_tolerance", "must be > 0",
              p.replan_velocity_tolerance),

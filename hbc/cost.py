@@ -3,6 +3,7 @@ over simulations (leading axis)."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,14 @@ def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_veloc
         support_points=support_point_positions(profile, xpos, xmat),
         com=subtree_com[:, 0], com_velocity=com_velocity, qpos=qpos,
     )
+
+
+def at_capture_point(s: BalanceState, g: float) -> BalanceState:
+    """The state with its CoM moved horizontally to the capture point, CoM + v·sqrt(z/g):
+    where the body would come to rest as a linear inverted pendulum."""
+    z = np.maximum(s.com[:, 2:3], 1e-6)
+    com = np.column_stack([s.com[:, :2] + s.com_velocity * np.sqrt(z / g), s.com[:, 2]])
+    return dataclasses.replace(s, com=com)
 
 
 class BalanceCost:

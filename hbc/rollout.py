@@ -9,7 +9,7 @@ import numpy as np
 
 from .config import HbcConfig
 from .controller import LowLevelController
-from .cost import BalanceCost, state_from_arrays
+from .cost import BalanceCost, at_capture_point, state_from_arrays
 from .exo import ExoPolicy
 from .profile import Profile
 
@@ -35,6 +35,7 @@ class Rollouts:
         self.profile = profile
         self.cost = cost
         self.steps = max(1, int(round(p.horizon / self.model.opt.timestep)))
+        self.terminal_steps = int(round(p.terminal_time / self.model.opt.timestep))
         self.controller = LowLevelController(self.model, config.controller, self.model.opt.timestep, believed)
         self.batch = mujoco.batch.Batch(self.model, p.particles, nthread=p.threads, persistent=True)
         b = self.batch
@@ -92,8 +93,10 @@ class Rollouts:
                                   (com_xy - com_prev) / dt)
             com_prev = com_xy.copy()
             total += self.cost(s)
+        if self.terminal_steps:
+            total += self.terminal_steps * self.cost(at_capture_point(s, -self.model.opt.gravity[2]))
         bad = self.batch.warning[:, _BAD_WARNINGS, 0].sum(axis=1)
         dead |= bad > self._bad_before
         self._bad_before = bad.copy()
         dead |= ~np.isfinite(total) | ~np.isfinite(self.qpos).all(axis=1)
-        return np.where(dead, np.inf, total / self.steps)
+        return np.where(dead, np.inf, total / (self.steps + self.terminal_steps))

@@ -47,3 +47,14 @@ def test_each_term_against_a_hand_computed_state(profile):
 def test_weights_come_from_the_config(profile):
     s = _state(profile, com_velocity=np.array([[3.0, 4.0]]))
     assert BalanceCost(profile, CostWeights(com_velocity=2.0), 1.6)(s)[0] == pytest.approx(10.0)
+
+
+def test_the_capture_point_moves_the_com_by_its_velocity_times_the_pendulum_time(profile):
+    from hbc.cost import at_capture_point
+    s = _state(profile, com=np.array([[0.1, 0.05, 0.981]]), com_velocity=np.array([[0.3, -0.1]]))
+    moved = at_capture_point(s, 9.81)
+    np.testing.assert_allclose(moved.com[0], [0.1 + 0.03 * np.sqrt(10), 0.05 - 0.01 * np.sqrt(10), 0.981])
+    assert s.com[0, 0] == 0.1  # the state itself is left alone
+    cost = BalanceCost(profile, CostWeights(), standing_height=1.6)
+    # moving towards the support centre's edge costs more at the capture point
+    assert cost(moved)[0] > cost(s)[0]

@@ -72,3 +72,20 @@ def test_planning_on_deviation_with_no_tolerance_plans_every_execution():
     np.testing.assert_array_equal(np.array(a.frames.qpos), np.array(b.frames.qpos))
     assert a.plans == b.plans == 6
     assert run_seed(loose, 2, 0.12).plans == 3  # only at the longest interval
+
+
+def test_a_terminal_term_scores_the_last_state_and_none_leaves_the_costs_as_they_were(injured):
+    from hbc import controllers
+    from hbc.config import apply_overrides
+    costs = {}
+    for t in (0.0, 0.02):
+        s = injured.with_values(apply_overrides(FAST, [f"planner.terminal_time={t}"]))
+        hbc = controllers.make("hbc", s)
+        data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
+        rm, ro = hbc.rollout_model, hbc.rollouts
+        state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+        rm.state(s.model, data, state)
+        z = np.repeat(s.profile.q_ref[s.profile.planned_qpos][None], ro.batch.nsim, axis=0)
+        costs[t] = ro.costs(state, hbc.lengths_at(z)[:, rm.muscles])
+        assert ro.terminal_steps == round(t / ro.model.opt.timestep)
+    assert np.all(np.isfinite(costs[0.0])) and not np.allclose(costs[0.0], costs[0.02])
