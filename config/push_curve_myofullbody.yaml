@@ -11,7 +11,10 @@ base_seed: 2026
 duration: 3.0
 trials_per_shard: 2
 threads_per_trial: 1
-settings: {}
+# as measured (docs/status.md): before MyoFullBody's profile moved to a 0.6 s horizon with a
+# terminal term; drop these to run the curve at today's defaults
+settings:
+  planner: {horizon: 0.8, terminal_time: 0.0}
 conditions:
   healthy: {trials: 1}
 push_curve:

@@ -250,7 +250,8 @@ def push_curves(rates: list[dict], fits: list[dict]):
             rs = [r for r in here if r["device"] == device]
             x = np.array([r["impulse"] for r in rs]) * (1 + 0.01 * (i - 0.5))  # side by side
             rate = np.array([r["rate"] for r in rs])
-            err = np.array([[r["rate"] - r["ci_low"], r["ci_high"] - r["rate"]] for r in rs]).T
+            # at a rate of 0 or 1 the Wilson bound can sit 1e-17 on the wrong side of it
+            err = np.maximum(np.array([[r["rate"] - r["ci_low"], r["ci_high"] - r["rate"]] for r in rs]).T, 0.0)
             colour = CONDITION_COLOURS[i % 6]
             ax.errorbar(x, 100 * rate, yerr=100 * err, fmt="o", color=colour, capsize=3, label=label[device])
             fit = [f for f in fits if f["direction"] == direction and f["device"] == device]

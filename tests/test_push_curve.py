@@ -105,3 +105,14 @@ def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
     assert set(fits["direction"]) == {"forward", "left", "all"}
     assert (wd / "results/figures/push_curve.png").stat().st_size > 5000
     assert fits["threshold"].is_nan().all() and fits["note"].str.contains("do not span").all()
+
+
+def test_the_figure_draws_a_level_where_every_trial_stood():
+    # the Wilson bound of 10 of 10 is 0.9999999999999999, below the rate itself
+    from hbc import figures
+    rows = [{"device": dev, "direction": "forward", "level": k, "impulse": imp, "stood": s}
+            for dev in ("none", "fixed") for k, (imp, s) in enumerate([(8.0, True), (23.0, False)]) for _ in range(10)]
+    rates = push_curve.level_rates(rows)
+    assert rates[0]["ci_high"] < rates[0]["rate"] == 1.0
+    fig = figures.push_curves(rates, push_curve.fit_curves(rows))
+    assert len(fig.axes) == 1

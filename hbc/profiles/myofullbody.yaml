@@ -6,6 +6,15 @@ model:
 # contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
 #   settings over the model file's; absent: as the model loads (docs/status.md, the feet section)
 forward: [0, -1, 0]             # the body faces -y at the start
+settings:                       # this model's own defaults (a user's --config/--set wins)
+  planner:
+    # a 0.6 s horizon whose last state is scored as if held 0.2 s more, its CoM at its capture
+    # point: seeds 1-20 stood 18 of 20 (as the 0.8 s horizon of the paper's cost alone did with
+    # moving-arm rollouts; 19 of 20 with welded ones), the push test's seeds 1-12 2 of 12 (as
+    # both), at 2.5x the simulated seconds per CPU second of the old defaults; 0.6 s without the
+    # terminal term stood 14 of 20 (docs/status.md, issue 15's second part)
+    horizon: 0.6
+    terminal_time: 0.2
 bodies:
   head: head
   pelvis: pelvis
