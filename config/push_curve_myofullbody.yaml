@@ -1,8 +1,8 @@
 # A measured push-recovery curve on MyoFullBody (issue 18): one 0.2 s push at the pelvis at
 # 1 s, forward (the body's own forward), at four forces, without and with the exoskeleton at
 # the gains the default study's tuning found (results/exo/best_gains.json of the default
-# study run on 2026-12-14), the same 10 seeds at every level and for both devices: 80 trials
-# of 3 s, about 40 CPU-minutes. The levels were picked after single forward pushes of 100 N
+# study run on 2026-12-14), the same 20 seeds at every level and for both devices: 160 trials
+# of 3 s, about 80 CPU-minutes. The levels were picked after single forward pushes of 100 N
 # and 140 N felled 2 of 2 seeds each (first guesses, stopped), to span the threshold.
 # snakemake --cores 2 --config study=config/push_curve_myofullbody.yaml -- results/tables/push_curve.csv
 model: myofullbody
@@ -23,7 +23,7 @@ push_curve:
     - {force: 65.0, duration: 0.2}
     - {force: 90.0, duration: 0.2}
     - {force: 115.0, duration: 0.2}
-  trials: 10
+  trials: 20
   time: 1.0
   directions: [forward]
   devices: [none, fixed]
