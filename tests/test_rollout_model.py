@@ -74,7 +74,7 @@ def test_planning_on_deviation_with_no_tolerance_plans_every_execution():
     assert run_seed(loose, 2, 0.12).plans == 3  # only at the longest interval
 
 
-def test_a_terminal_term_scores_the_last_state_and_none_leaves_the_costs_as_they_were(injured):
+def test_a_terminal_term_adds_its_steps_and_changes_the_scores(injured):
     from hbc import controllers
     from hbc.config import apply_overrides
     costs = {}
