@@ -6,12 +6,18 @@ decoded 4.6 billion values (47 s). So each shard gets, once, a small table (rule
 muscle_means) with one row per trial, period and muscle, and the muscle figures, the claims
 and `hbc query` (view `muscle_means`) read that: about 1,700 rows a shard of two trials.
 
-Periods (column `period`), both from `settle` seconds on:
+Periods (column `period`), all from `settle` seconds on:
 - standing: to the trial's end (the quiet-standing statistics take the trials that stood);
-- before_fall: to the fall onset if the trial has one (the push test's activation).
+- before_fall: to the fall onset if the trial has one (the push test's activation);
+and, for a trial with a push only (its `condition_changes` name the push times):
+- before_push: to its first push (or the fall onset, if sooner): quiet standing under the
+  trial's own device and condition;
+- after_push: from its first push to the fall onset, or to the end if it stood: the response.
 """
 
 from __future__ import annotations
+
+import json
 
 import numpy as np
 import pyarrow as pa
@@ -20,6 +26,7 @@ from .errors import HbcError
 from .records import file_metadata, read_table, with_metadata
 
 PERIODS = ("standing", "before_fall")
+PUSH_PERIODS = ("before_push", "after_push")  # trials with a push only
 
 SCHEMA = pa.schema([
     ("trial_id", pa.string()), ("condition", pa.string()), ("period", pa.string()),
@@ -38,10 +45,17 @@ def _matrix(column: pa.ChunkedArray, width: int, path) -> np.ndarray:
     return lists.flatten().to_numpy(zero_copy_only=False).astype(np.float64).reshape(len(lists), width)
 
 
+def first_push(condition_changes: str | None) -> float | None:
+    """The time of a trial's first push, from its condition_changes JSON (None without one)."""
+    push = json.loads(condition_changes or "{}").get("push") or {}
+    return min(push["times"]) if push.get("times") else None
+
+
 def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
     """The muscle_means rows of one shard (trials and frames written by the same job)."""
     muscles = list(file_metadata(frames_path)["muscles"])
-    trials = read_table(trials_path).select(["trial_id", "condition", "fall_onset_time"]).to_pylist()
+    trials = read_table(trials_path).select(["trial_id", "condition", "fall_onset_time",
+                                             "condition_changes"]).to_pylist()
     frames = read_table(frames_path).select(["trial_id", "time", "muscle_force", "activation"])
     ids = frames["trial_id"].to_numpy(zero_copy_only=False)
     time = frames["time"].to_numpy()
@@ -52,7 +66,11 @@ def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
         onset = trial["fall_onset_time"]
         standing = (ids == trial["trial_id"]) & (time >= settle)
         before_fall = standing & (time < onset) if onset is not None else standing
-        for period, mask in zip(PERIODS, (standing, before_fall)):
+        periods = [("standing", standing), ("before_fall", before_fall)]
+        push = first_push(trial["condition_changes"])
+        if push is not None:
+            periods += [("before_push", before_fall & (time < push)), ("after_push", before_fall & (time >= push))]
+        for period, mask in periods:
             n = int(mask.sum())
             if n:
                 f, a = force[mask].mean(axis=0), activation[mask].mean(axis=0)

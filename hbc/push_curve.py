@@ -158,3 +158,47 @@ def fit_curves(trials: list[dict]) -> list[dict]:
 def curve(params_row: dict, impulse: np.ndarray) -> np.ndarray:
     """P(stand) of a fitted device at these impulses, from its threshold and slope."""
     return 1 / (1 + np.exp(-params_row["slope"] * (np.asarray(impulse, float) - params_row["threshold"])))
+
+
+GLUTEI_COLUMNS = {"direction": "str", "period": "str", "level": "str", "impulse": "float", "device": "str",
+                  "pairs": "int", "with": "float", "without": "float", "difference": "float", "ci_low": "float",
+                  "ci_high": "float", "p_value": "float", "test": "str", "n_for_80_power": "int"}
+
+
+def glutei_pairs(trials: list[dict]) -> list[dict]:
+    """Mean gluteal activation with − without the device, paired by seed, per direction and
+    period (hbc/muscle_means.py): before_push (quiet standing under each device; a seed's
+    trials at all levels are one trial until the push, so one pair per seed) and after_push
+    (the response until any fall: per seed over its levels, level 'all', and at each level).
+    trials: rows with device, direction, level, impulse, seed, period, glutei. Rows as
+    GLUTEI_COLUMNS; none without a device."""
+    from .claims import paired_difference
+
+    by: dict[tuple, float] = {(t["device"], t["direction"], t["period"], t["level"], t["seed"]): t["glutei"]
+                              for t in trials if t["glutei"] is not None and np.isfinite(t["glutei"])}
+    impulse = {(t["direction"], t["level"]): t["impulse"] for t in trials}
+    device = next((t["device"] for t in trials if t["device"] != "none"), None)
+    out = []
+    if device is None:
+        return out
+    for direction in sorted({t["direction"] for t in trials}):
+        levels = sorted({lv for d, lv in impulse if d == direction})
+        for period in ("before_push", "after_push"):
+            groups = [("all", levels)] + ([(lv, [lv]) for lv in levels] if period == "after_push" else [])
+            for label, lvs in groups:
+                seeds = sorted({k[4] for k in by if k[1] == direction and k[2] == period and k[3] in lvs})
+                a, b = [], []
+                for s in seeds:
+                    w = [by[device, direction, period, lv, s] for lv in lvs if (device, direction, period, lv, s) in by
+                         and ("none", direction, period, lv, s) in by]
+                    o = [by["none", direction, period, lv, s] for lv in lvs if (device, direction, period, lv, s) in by
+                         and ("none", direction, period, lv, s) in by]
+                    if w:
+                        a.append(np.mean(w)), b.append(np.mean(o))
+                r = paired_difference(np.array(a), np.array(b), salt=10)
+                out.append({"direction": direction, "period": period, "level": str(label),
+                            "impulse": impulse[direction, label] if label != "all" else math.nan,
+                            "device": device, "pairs": r["n"], "with": r["value_a"], "without": r["value_b"],
+                            "difference": r["effect"], "ci_low": r["ci_low"], "ci_high": r["ci_high"],
+                            "p_value": r["p_value"], "test": "Wilcoxon signed-rank", "n_for_80_power": r["n_for_80_power"]})
+    return out

@@ -114,8 +114,8 @@ class StudyPlan:
         """Each curve condition's device, direction, level and impulse (JSON, for params)."""
         return _json(self.curve_levels)
 
-    def push_curve_files(self) -> list[str]:
-        return self.shard_files("trials", [r["condition"] for r in self.curve_levels])
+    def push_curve_files(self, kind: str = "trials") -> list[str]:
+        return self.shard_files(kind, [r["condition"] for r in self.curve_levels])
 
     # --- baselines and claims ------------------------------------------------------------
     def baseline_policy_input(self, wildcards) -> dict:

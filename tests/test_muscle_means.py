@@ -1,3 +1,5 @@
+import json
+
 import numpy as np
 import polars as pl
 import pyarrow as pa
@@ -10,8 +12,9 @@ from hbc.records import trial_table, with_metadata, write_parquet
 MUSCLES = ["ta_l", "sol_l", "sol_r"]
 
 
-def _shard(tmp_path, onset=0.3):
-    """Two trials of 10 frames at 0.1 s: t1 falls at `onset`, t2 stands throughout."""
+def _shard(tmp_path, onset=0.3, push=None):
+    """Two trials of 10 frames at 0.1 s: t1 falls at `onset`, t2 stands throughout; both
+    pushed at the times `push` where given."""
     time = np.round(np.arange(10) * 0.1, 6)
     rows = {"trial_id": [], "time": [], "muscle_force": [], "activation": []}
     for tid, scale in (("m/h/1", 1.0), ("m/h/2", 2.0)):
@@ -23,8 +26,10 @@ def _shard(tmp_path, onset=0.3):
     frames = pa.table({"trial_id": rows["trial_id"], "time": rows["time"],
                        "muscle_force": pa.array(rows["muscle_force"], pa.list_(pa.float32())),
                        "activation": pa.array(rows["activation"], pa.list_(pa.float32()))})
-    trials = trial_table([{"trial_id": "m/h/1", "condition": "h", "fall_onset_time": onset, "outcome": "fell"},
-                          {"trial_id": "m/h/2", "condition": "h", "outcome": "stood"}])
+    changes = json.dumps({"push": {"times": push, "force": 90.0}} if push else {})
+    trials = trial_table([{"trial_id": "m/h/1", "condition": "h", "fall_onset_time": onset, "outcome": "fell",
+                           "condition_changes": changes},
+                          {"trial_id": "m/h/2", "condition": "h", "outcome": "stood", "condition_changes": changes}])
     write_parquet(tmp_path / "frames.parquet", with_metadata(frames, {"muscles": MUSCLES}))
     write_parquet(tmp_path / "trials.parquet", trials)
     return tmp_path / "trials.parquet", tmp_path / "frames.parquet", time
@@ -46,6 +51,22 @@ def test_shard_means_windows_and_values(tmp_path):
     assert ta["m/h/2", "before_fall"]["frames"] == ta["m/h/2", "standing"]["frames"]
     sol = m.filter((pl.col("muscle") == "sol_l") & (pl.col("period") == "standing") & (pl.col("trial_id") == "m/h/1"))
     assert sol["rms_activation"][0] == pytest.approx(np.sqrt(0.5) * 0.2, rel=1e-3)  # every other frame at 0.2
+
+
+def test_a_pushed_trial_gets_the_windows_before_and_after_its_first_push(tmp_path):
+    trials, frames, time = _shard(tmp_path, onset=0.75, push=[0.45, 0.65])
+    m = pl.from_arrow(shard_means(trials, frames, settle=0.15))
+    assert set(m["period"]) == {"standing", "before_fall", "before_push", "after_push"}
+    ta = {(r["trial_id"], r["period"]): r for r in m.filter(pl.col("muscle") == "ta_l").iter_rows(named=True)}
+    k = np.arange(10)
+    assert ta["m/h/1", "before_push"]["frames"] == 3  # 0.2, 0.3, 0.4: from the settle time to the first push
+    assert ta["m/h/1", "after_push"]["frames"] == 3  # 0.5, 0.6, 0.7: to the fall onset
+    assert ta["m/h/1", "after_push"]["mean_force"] == pytest.approx(k[(time >= 0.45) & (time < 0.75)].mean())
+    assert ta["m/h/2", "after_push"]["frames"] == 5  # it stood: to the end
+    assert ta["m/h/2", "before_push"]["mean_activation"] == pytest.approx(0.02 * 3, rel=1e-3)
+    # a quiet trial has no push windows at all
+    quiet = pl.from_arrow(shard_means(*_shard(tmp_path / "q", push=None)[:2], settle=0.15))
+    assert set(quiet["period"]) == {"standing", "before_fall"}
 
 
 def test_a_fall_before_the_settle_time_leaves_an_empty_window(tmp_path):

@@ -105,6 +105,11 @@ def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
     assert set(fits["direction"]) == {"forward", "left", "all"}
     assert (wd / "results/figures/push_curve.png").stat().st_size > 5000
     assert fits["threshold"].is_nan().all() and fits["note"].str.contains("do not span").all()
+    # no device: the glutei table has its columns and no pair
+    glutei = pl.read_csv(wd / "results/tables/push_curve_glutei.csv")
+    assert glutei.height == 0 and glutei.columns == list(push_curve.GLUTEI_COLUMNS)
+    muscles = pl.read_parquet(wd / "results/muscles/**/*.parquet", hive_partitioning=False)
+    assert {"before_push", "after_push"} <= set(muscles.filter(pl.col("condition").str.starts_with("curve_"))["period"])
 
 
 def test_the_figure_draws_a_level_where_every_trial_stood():
@@ -116,3 +121,28 @@ def test_the_figure_draws_a_level_where_every_trial_stood():
     assert rates[0]["ci_high"] < rates[0]["rate"] == 1.0
     fig = figures.push_curves(rates, push_curve.fit_curves(rows))
     assert len(fig.axes) == 1
+
+
+def test_glutei_pairs_by_seed_with_one_quiet_pair_per_seed():
+    rng = np.random.default_rng(3)
+    rows = []
+    for seed in range(12):
+        quiet = rng.normal(0.07, 0.01)
+        for k, imp in enumerate((8.0, 18.0)):
+            response = rng.normal(0.10, 0.01)
+            for device, lower in (("none", 0.0), ("fixed", 0.02)):
+                rows.append({"device": device, "direction": "forward", "level": k, "impulse": imp, "seed": seed,
+                             "period": "before_push", "glutei": quiet})  # the same trial until the push
+                rows.append({"device": device, "direction": "forward", "level": k, "impulse": imp, "seed": seed,
+                             "period": "after_push", "glutei": response - lower})
+    rows.append({**rows[-1], "seed": 99, "glutei": float("nan")})  # a fall before the push: no pair
+    out = {(r["period"], r["level"]): r for r in push_curve.glutei_pairs(rows)}
+    assert set(out) == {("before_push", "all"), ("after_push", "all"), ("after_push", "0"), ("after_push", "1")}
+    assert all(set(r) == set(push_curve.GLUTEI_COLUMNS) for r in out.values())
+    quiet = out["before_push", "all"]
+    assert quiet["pairs"] == 12 and quiet["difference"] == 0.0 and quiet["p_value"] == 1.0
+    assert out["after_push", "1"]["impulse"] == 18.0 and out["after_push", "1"]["pairs"] == 12
+    resp = out["after_push", "all"]
+    assert resp["pairs"] == 12 and resp["difference"] == pytest.approx(-0.02)
+    assert resp["ci_high"] < 0 and resp["p_value"] < 0.01
+    assert push_curve.glutei_pairs([{**r, "device": "none"} for r in rows]) == []  # no device, no pairs

@@ -1,7 +1,9 @@
 rule push_curve:
     input:
         trials=PLAN.push_curve_files(),
+        muscles=PLAN.push_curve_files("muscles"),
         sql="workflow/sql/push_curve.sql",
+        muscles_sql="workflow/sql/muscle_means.sql",
     output:
         png=report(
             "results/figures/push_curve.png",
@@ -11,6 +13,7 @@ rule push_curve:
         pdf="results/figures/push_curve.pdf",
         rates="results/figures/push_curve_levels.csv",
         fits="results/tables/push_curve.csv",
+        glutei="results/tables/push_curve_glutei.csv",
     log:
         "results/logs/push_curve.log",
     benchmark:
@@ -23,5 +26,6 @@ rule push_curve:
     params:
         code=hbc_code("push_curve.py"),
         levels=PLAN.push_curve_levels(),
+        model=config["model"],
     script:
         "../scripts/push_curve.py"

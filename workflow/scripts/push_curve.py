@@ -1,19 +1,22 @@
 """Push-recovery curves: standing against impulse per device and direction, the logistic fit
-and its thresholds (rule push_curve; hbc/push_curve.py)."""
+and its thresholds, and the glutei with and without the device (rule push_curve;
+hbc/push_curve.py)."""
 
 import json
 
 import polars as pl
 
-from hbc import database, figures
-from hbc.push_curve import fit_curves, level_rates
-from hbc.records import write_dataframe
+from hbc import database, figures, muscle_means
+from hbc.muscle_means import group_means, muscle_groups
+from hbc.profile import load_profile_file
+from hbc.push_curve import GLUTEI_COLUMNS, fit_curves, glutei_pairs, level_rates
+from hbc.records import file_metadata, write_dataframe
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 i, o, p = snakemake.input, snakemake.output, snakemake.params
 levels = {r["condition"]: r for r in json.loads(p.levels)}
-con = database.connect(i.trials, [])
+con = database.connect(i.trials, [], i.muscles)
 outcomes = database.run_sql_file(con, i.sql, {"conditions": list(levels)}).to_dicts()
 trials = [{**levels[r["condition"]], "seed": r["seed"], "stood": r["outcome"] == "stood"} for r in outcomes]
 rates, fits = level_rates(trials), fit_curves(trials)
@@ -21,3 +24,14 @@ write_dataframe(o.rates, pl.DataFrame(rates))
 write_dataframe(o.fits, pl.DataFrame(fits, schema_overrides={c: pl.Float64 for c in
                                                            ("threshold", "ci_low", "ci_high", "p_value", "slope")}))
 figures.save(figures.push_curves(rates, fits), o.png, o.pdf)
+
+glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]
+groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
+                       {"glutei": [(g, side) for g in glutei for side in ("left", "right")]})
+rows = []
+for period in muscle_means.PUSH_PERIODS:
+    found = muscle_means.query(con, i.muscles_sql, groups, period, list(levels), stood_only=False)
+    rows += [{**levels[r["condition"]], "seed": int(r["trial_id"].rsplit("/", 1)[1]), "period": period,
+              "glutei": r["mean"]} for r in group_means(found, groups, "mean_activation")]
+types = {"str": pl.String, "float": pl.Float64, "int": pl.Int64}
+write_dataframe(o.glutei, pl.DataFrame(glutei_pairs(rows), schema={c: types[t] for c, t in GLUTEI_COLUMNS.items()}))
