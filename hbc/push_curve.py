@@ -189,12 +189,11 @@ def glutei_pairs(trials: list[dict]) -> list[dict]:
                 seeds = sorted({k[4] for k in by if k[1] == direction and k[2] == period and k[3] in lvs})
                 a, b = [], []
                 for s in seeds:
-                    w = [by[device, direction, period, lv, s] for lv in lvs if (device, direction, period, lv, s) in by
-                         and ("none", direction, period, lv, s) in by]
-                    o = [by["none", direction, period, lv, s] for lv in lvs if (device, direction, period, lv, s) in by
-                         and ("none", direction, period, lv, s) in by]
-                    if w:
-                        a.append(np.mean(w)), b.append(np.mean(o))
+                    both = [(by[device, direction, period, lv, s], by["none", direction, period, lv, s]) for lv in lvs
+                            if (device, direction, period, lv, s) in by and ("none", direction, period, lv, s) in by]
+                    if both:
+                        w, o = np.mean(both, axis=0)
+                        a.append(w), b.append(o)
                 r = paired_difference(np.array(a), np.array(b), salt=10)
                 out.append({"direction": direction, "period": period, "level": str(label),
                             "impulse": impulse[direction, label] if label != "all" else math.nan,
