@@ -27,6 +27,7 @@ from .records import file_metadata, read_table, with_metadata
 
 PERIODS = ("standing", "before_fall")
 PUSH_PERIODS = ("before_push", "after_push")  # trials with a push only
+GLUTEI = ("gluteus_maximus", "gluteus_medius", "gluteus_minimus")  # the profile groups of the exo findings
 
 SCHEMA = pa.schema([
     ("trial_id", pa.string()), ("condition", pa.string()), ("period", pa.string()),
@@ -66,10 +67,10 @@ def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
         onset = trial["fall_onset_time"]
         standing = (ids == trial["trial_id"]) & (time >= settle)
         before_fall = standing & (time < onset) if onset is not None else standing
-        periods = [("standing", standing), ("before_fall", before_fall)]
+        periods = list(zip(PERIODS, (standing, before_fall)))
         push = first_push(trial["condition_changes"])
         if push is not None:
-            periods += [("before_push", before_fall & (time < push)), ("after_push", before_fall & (time >= push))]
+            periods += zip(PUSH_PERIODS, (before_fall & (time < push), before_fall & (time >= push)))
         for period, mask in periods:
             n = int(mask.sum())
             if n:

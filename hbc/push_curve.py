@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from .analysis import wilson
-from .claims import Z_ALPHA as Z95
+from .claims import Z_ALPHA as Z95, paired_difference
 from .errors import ConfigError
 
 # no device; the tuned gains (results/exo/best_gains.json); the gains of the section's `exo:`
@@ -172,8 +172,6 @@ def glutei_pairs(trials: list[dict]) -> list[dict]:
     (the response until any fall: per seed over its levels, level 'all', and at each level).
     trials: rows with device, direction, level, impulse, seed, period, glutei. Rows as
     GLUTEI_COLUMNS; none without a device."""
-    from .claims import paired_difference
-
     by: dict[tuple, float] = {(t["device"], t["direction"], t["period"], t["level"], t["seed"]): t["glutei"]
                               for t in trials if t["glutei"] is not None and np.isfinite(t["glutei"])}
     impulse = {(t["direction"], t["level"]): t["impulse"] for t in trials}

@@ -25,9 +25,8 @@ write_dataframe(o.fits, pl.DataFrame(fits, schema_overrides={c: pl.Float64 for c
                                                            ("threshold", "ci_low", "ci_high", "p_value", "slope")}))
 figures.save(figures.push_curves(rates, fits), o.png, o.pdf)
 
-glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]
 groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
-                       {"glutei": [(g, side) for g in glutei for side in ("left", "right")]})
+                       {"glutei": [(g, side) for g in muscle_means.GLUTEI for side in ("left", "right")]})
 rows = []
 for period in muscle_means.PUSH_PERIODS:
     found = muscle_means.query(con, i.muscles_sql, groups, period, list(levels), stood_only=False)

@@ -21,7 +21,7 @@ paired = analysis.paired_outcomes(pairs)
 write_dataframe(o.paired, pl.DataFrame([paired]))
 figures.save(figures.push_success(success, pairs, paired), o.success_png, o.success_pdf)
 
-glutei = ["gluteus_maximus", "gluteus_medius", "gluteus_minimus"]
+glutei = list(muscle_means.GLUTEI)
 groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
                        {g: [(g, "left"), (g, "right")] for g in glutei})
 rows = muscle_means.query(con, i.muscles_sql, groups, "before_fall", [p.without, p.with_exo], stood_only=False)
