@@ -22,6 +22,7 @@ from .errors import ConfigError
 from .exo import ExoPolicy
 from .mj import muscle_actuators
 from .planner import MPPI
+from .posture import pelvis_forward_local
 from .cost import BalanceCost
 from .rollout import Rollouts
 from .rollout_model import rollout_model
@@ -109,7 +110,8 @@ class HBC(MuscleLengthTracking):
         self.exo = ExoPolicy(model, profile, exo) if exo else None
         p = config.planner
         rm = self.rollout_model = rollout_model(model, profile, p.rollout_timestep, p.rollout_arms, exo, *setup.source)
-        cost = BalanceCost(rm.profile, config.cost, setup.cost.standing_height) if rm.reduced else setup.cost
+        cost = (BalanceCost(rm.profile, config.cost, setup.cost.standing_height,
+                             pelvis_forward_local(rm.model, rm.profile)) if rm.reduced else setup.cost)
         rollout_exo = ExoPolicy(rm.model, rm.profile, exo) if exo and rm.reduced else self.exo
         self.rollouts = Rollouts(rm.model, rm.profile, config, cost, rollout_exo, rm.believed(setup.believed))
         self.nz = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton

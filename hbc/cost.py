@@ -1,5 +1,7 @@
 """The balance cost C = w_H·C_H + w_R·C_R + w_Pc·C_Pc + w_Vc·C_Vc + w_I·C_I, vectorised
-over simulations (leading axis)."""
+over simulations (leading axis), and two terms the paper does not have, off by default:
+w_heading·|pelvis yaw from the start's facing| and w_qvel·|q̇| over the same joints as C_I
+(docs/status.md, "Standing to 60 s")."""
 
 from __future__ import annotations
 
@@ -11,7 +13,7 @@ import numpy as np
 from .config import CostWeights
 from .profile import Profile
 
-TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation")
+TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity")
 
 
 @dataclass
@@ -24,6 +26,8 @@ class BalanceState:
     com: np.ndarray  # (n, 3)
     com_velocity: np.ndarray  # (n, 2) horizontal
     qpos: np.ndarray  # (n, nq)
+    pelvis_rotation: np.ndarray | None = None  # (n, 9) row-major, for the heading term
+    qvel: np.ndarray | None = None  # (n, nv), for the joint-velocity term
 
 
 def support_point_positions(profile: Profile, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
@@ -38,11 +42,12 @@ def _norm(x: np.ndarray) -> np.ndarray:
     return np.sqrt(np.add.reduce(x * x, axis=-1))
 
 
-def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity) -> BalanceState:
+def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity, qvel=None) -> BalanceState:
     return BalanceState(
         head=xpos[:, profile.head], pelvis=xpos[:, profile.pelvis],
         support_points=support_point_positions(profile, xpos, xmat),
         com=subtree_com[:, 0], com_velocity=com_velocity, qpos=qpos,
+        pelvis_rotation=xmat[:, profile.pelvis], qvel=qvel,
     )
 
 
@@ -55,26 +60,55 @@ def at_capture_point(s: BalanceState, g: float) -> BalanceState:
 
 
 class BalanceCost:
-    def __init__(self, profile: Profile, weights: CostWeights, standing_height: float):
+    def __init__(self, profile: Profile, weights: CostWeights, standing_height: float,
+                 pelvis_forward: np.ndarray | None = None):
+        """pelvis_forward: the pelvis-fixed direction that faces the profile's `forward` in the
+        natural posture (hbc.posture.pelvis_forward_local); the heading term needs it."""
         self.profile = profile
         self.weights = weights
         self.standing_height = standing_height  # head-to-feet height of the natural posture
         self.w = np.array([getattr(weights, t) for t in TERMS])
         self.imitation_ref = profile.q_ref[profile.imitation_qpos]
+        if weights.heading and pelvis_forward is None:
+            raise ValueError("the heading term needs the pelvis's forward direction")
+        self.pelvis_forward = pelvis_forward
+        facing = np.asarray(profile.forward, float)[:2]
+        self.facing = facing / np.linalg.norm(facing)
 
-    def terms(self, s: BalanceState) -> dict[str, np.ndarray]:
-        feet_z = s.support_points[..., 2].mean(axis=-1)
-        height = np.abs((s.head[:, 2] - feet_z) - self.standing_height)
-        t = s.head - s.pelvis
-        t = t / np.maximum(_norm(t)[:, None], 1e-12)
-        rotation = 1.0 - t[:, 2]
-        centre = s.support_points[..., :2].mean(axis=-2)
-        com_position = _norm(s.com[:, :2] - centre)
-        com_velocity = _norm(s.com_velocity)
-        imitation = _norm(s.qpos[:, self.profile.imitation_qpos] - self.imitation_ref)
-        return dict(height=height, rotation=rotation, com_position=com_position,
-                    com_velocity=com_velocity, imitation=imitation)
+    def heading(self, s: BalanceState) -> np.ndarray:
+        """|yaw| (rad) of the pelvis's forward direction from the profile's `forward`."""
+        f = s.pelvis_rotation.reshape(-1, 3, 3) @ self.pelvis_forward
+        cross = self.facing[0] * f[:, 1] - self.facing[1] * f[:, 0]
+        return np.abs(np.arctan2(cross, f[:, :2] @ self.facing))
+
+    def terms(self, s: BalanceState, names: tuple[str, ...] = TERMS) -> dict[str, np.ndarray]:
+        out = {}
+        feet = s.support_points
+        if "height" in names:
+            out["height"] = np.abs((s.head[:, 2] - feet[..., 2].mean(axis=-1)) - self.standing_height)
+        if "rotation" in names:
+            t = s.head - s.pelvis
+            t = t / np.maximum(_norm(t)[:, None], 1e-12)
+            out["rotation"] = 1.0 - t[:, 2]
+        if "com_position" in names:
+            out["com_position"] = _norm(s.com[:, :2] - feet[..., :2].mean(axis=-2))
+        if "com_velocity" in names:
+            out["com_velocity"] = _norm(s.com_velocity)
+        if "imitation" in names:
+            out["imitation"] = _norm(s.qpos[:, self.profile.imitation_qpos] - self.imitation_ref)
+        if "heading" in names and self.pelvis_forward is not None and s.pelvis_rotation is not None:
+            out["heading"] = self.heading(s)
+        if "joint_velocity" in names and s.qvel is not None:
+            out["joint_velocity"] = _norm(s.qvel[:, self.profile.imitation_dof])
+        return out
 
     def __call__(self, s: BalanceState) -> np.ndarray:
-        terms = self.terms(s)
-        return sum(self.w[i] * terms[t] for i, t in enumerate(TERMS))
+        weighted = tuple(t for t, w in zip(TERMS, self.w) if w)
+        terms = self.terms(s, weighted)
+        total = np.zeros(len(s.com))
+        for t, w in zip(TERMS, self.w):
+            if w:
+                if t not in terms:
+                    raise ValueError(f"cost term {t} is weighted but the state lacks what it reads")
+                total += w * terms[t]
+        return total

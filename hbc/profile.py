@@ -81,6 +81,7 @@ class Profile:
     planned_sigma: np.ndarray
     q_ref: np.ndarray  # natural standing posture, full qpos
     imitation_qpos: np.ndarray  # qpos addresses compared with q_ref in C_I
+    imitation_dof: np.ndarray  # the same joints' dof addresses (the joint-velocity term)
     perturbation_std: float
     ground_clearance: float
     muscle_groups: dict[str, dict[str, np.ndarray]]  # group -> side -> actuator ids
@@ -175,6 +176,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
     roots = root_joints(model)
     scalar = [j for j in range(model.njnt) if model.jnt_type[j] in (2, 3) and j not in set(roots.tolist())]
     imitation = np.array([model.jnt_qposadr[j] for j in scalar], dtype=int)
+    imitation_dof = np.array([model.jnt_dofadr[j] for j in scalar], dtype=int)
 
     if raw.get("settings") is not None:
         from .config import config_from_dict
@@ -217,7 +219,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         head=head, pelvis=pelvis, feet=feet, support_points=tuple(points),
         planned_joints=tuple(planned), planned_qpos=qadr, planned_range=rng,
         planned_sigma=np.array([float(s) for s in planned.values()]), q_ref=q_ref,
-        imitation_qpos=imitation,
+        imitation_qpos=imitation, imitation_dof=imitation_dof,
         perturbation_std=float(start.get("perturbation_std", 0.0)),
         ground_clearance=float(start.get("ground_clearance", 0.0)),
         muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=tuple(body_region),

@@ -111,7 +111,7 @@ class BalanceEnv(gym.Env):
             return np.zeros(self.observation_space.shape, np.float32), -1e3, True, False, {"diverged": True}
         obs = observation(m, d, self.profile)
         s = state_from_arrays(self.profile, d.xpos[None], d.xmat[None], d.subtree_com[None], d.qpos[None],
-                              d.subtree_linvel[None, 0, :2])
+                              d.subtree_linvel[None, 0, :2], d.qvel[None])
         reward = self.settings.alive_bonus - float(self.cost(s)[0])
         terminated = fallen(m, d, self.profile, self.start_height)
         truncated = d.time >= self.settings.episode_seconds

@@ -45,8 +45,8 @@ class Rollouts:
         # as slices where contiguous (every actuator a muscle): views, not copies, every step
         self.ids, self.act_adr = _index(self.controller.ids), _index(self.controller.act_adr)
         self.exo = exo
-        if exo is not None:
-            self.qvel, self.cvel = b.bind("qvel"), b.bind("cvel")
+        self.qvel, self.cvel = b.bind("qvel"), b.bind("cvel")
+        self.cost_qvel = self.qvel if config.cost.joint_velocity else None
         self._bad_before = np.zeros(p.particles, dtype=np.int64)
 
     def replay(self, state: np.ndarray, controls: list[np.ndarray]) -> None:
@@ -90,7 +90,7 @@ class Rollouts:
             if com_trace is not None:
                 com_trace[k] = self.com[:, 0]
             s = state_from_arrays(self.profile, self.xpos, self.xmat, self.com, self.qpos,
-                                  (com_xy - com_prev) / dt)
+                                  (com_xy - com_prev) / dt, self.cost_qvel)
             com_prev = com_xy.copy()
             total += self.cost(s)
         if self.terminal_steps:

@@ -156,7 +156,8 @@ def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: fl
         frames.plan_cost.append(controller.plan_cost)
         frames.cost.append(float(setup.cost(state_from_arrays(profile, data.xpos[None], data.xmat[None],
                                                               data.subtree_com[None], data.qpos[None],
-                                                              data.subtree_linvel[None, 0, :2]))[0]))
+                                                              data.subtree_linvel[None, 0, :2],
+                                                              data.qvel[None]))[0]))
         frames.heading.append(heading(data))
 
     def record_forces():

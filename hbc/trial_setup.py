@@ -14,7 +14,7 @@ from .config import HbcConfig, effective_config
 from .cost import BalanceCost
 from .model import Condition, build, load_model, profile_source, standing_height
 from .muscle import MuscleParams
-from .posture import PostureKinematics
+from .posture import PostureKinematics, pelvis_forward_local
 from .profile import Profile
 
 
@@ -41,7 +41,8 @@ class TrialSetup:
 
     @functools.cached_property
     def cost(self) -> BalanceCost:
-        return BalanceCost(self.profile, self.config.cost, standing_height(self.model, self.profile))
+        return BalanceCost(self.profile, self.config.cost, standing_height(self.model, self.profile),
+                           pelvis_forward_local(self.model, self.profile))
 
     def with_condition(self, condition: Condition) -> "TrialSetup":
         """The same built model under another condition that changes nothing in the model
