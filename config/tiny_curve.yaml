@@ -7,7 +7,7 @@ duration: 0.25
 trials_per_shard: 2
 threads_per_trial: 1
 settings:
-  planner: {particles: 4, top_k: 2, horizon: 0.05, execution: 0.02}
+  planner: {particles: 4, top_k: 2, horizon: 0.048, execution: 0.02}
 conditions:
   healthy: {trials: 1}
 push_curve:

@@ -101,6 +101,9 @@ def check_study(study: dict, config_files=()) -> dict:
     from .events import MIN_DURATION
     from .model import contact_options, load_model, model_xml_path
     from .profile import load_profile_file
+    from .trial_setup import check_step_multiples
+
+    import mujoco
 
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
         read_yaml(path, "study config")
@@ -116,12 +119,14 @@ def check_study(study: dict, config_files=()) -> dict:
         if c not in conditions:
             raise ConfigError(f"analysis.quiet_conditions: no condition named {c!r}")
     raw = load_profile_file(study["model"])
-    model_xml_path(raw, study.get("model_path"))
+    xml = model_xml_path(raw, study.get("model_path"))
     contact_options(raw)
+    timestep = mujoco.MjSpec.from_file(str(xml)).option.timestep  # parsed, not compiled
     exo = study.get("exoskeleton")
     muscle_names, body_names = set(), set()
     for name, spec in conditions.items():
-        effective_config(None, merged(study.get("settings"), spec.get("settings")))
+        check_step_multiples(effective_config(raw.get("settings"), merged(study.get("settings"), spec.get("settings"))),
+                             timestep)
         if spec.get("exo") == "optimised":
             if not exo:
                 raise ConfigError(f"conditions.{name}.exo is 'optimised' but the config has no exoskeleton section")

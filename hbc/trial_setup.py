@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import mujoco
 
 from .config import HbcConfig, effective_config
+from .errors import ConfigError
 from .cost import BalanceCost
 from .model import Condition, build, load_model, profile_source, standing_height
 from .muscle import MuscleParams
@@ -54,12 +55,27 @@ class TrialSetup:
         return dataclasses.replace(self, config=effective_config(self.profile.raw.get("settings"), values))
 
 
+def check_step_multiples(config: HbcConfig, timestep: float) -> None:
+    """The planner's times must be whole steps: execution of the model's timestep, horizon and
+    terminal time of the rollouts' (they would be rounded silently otherwise)."""
+    p = config.planner
+    for key, value, step, of in (("planner.execution", p.execution, timestep, "the model's timestep"),
+                                 ("planner.horizon", p.horizon, p.rollout_timestep, "planner.rollout_timestep"),
+                                 ("planner.terminal_time", p.terminal_time, p.rollout_timestep,
+                                  "planner.rollout_timestep")):
+        n = round(value / step)
+        if abs(n * step - value) > 1e-9 * max(1.0, value):
+            raise ConfigError(f"bad config value {key}={value!r}: must be a whole number of steps of {of} "
+                              f"({step:g} s), e.g. {max(n, 1) * step:g}")
+
+
 def prepare(model_name: str | None = None, condition: Condition | None = None, values: dict | None = None,
             model_path=None, profile_path: str | None = None) -> TrialSetup:
     """values: settings as a mapping (a config file and --set); the profile's settings fill in."""
     condition = condition or Condition()
     model, profile, applied = build(model_name, model_path, condition, profile_path)
     config = effective_config(profile.raw.get("settings"), values)
+    check_step_multiples(config, model.opt.timestep)
     believed = None
     if not config.controller.knows_injury and any(f < 1 for f in applied.values()):
         believed = MuscleParams.from_model(load_model(profile_source(model_name, profile_path), model_path,

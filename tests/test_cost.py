@@ -58,3 +58,34 @@ def test_the_capture_point_moves_the_com_by_its_velocity_times_the_pendulum_time
     cost = BalanceCost(profile, CostWeights(), standing_height=1.6)
     # moving towards the support centre's edge costs more at the capture point
     assert cost(moved)[0] > cost(s)[0]
+
+
+def _turned(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]])  # about the vertical, row-major
+
+
+def test_the_heading_term_is_the_pelvis_yaw_from_the_profiles_facing(profile):
+    forward = np.array([0.0, -1.0, 0.0])  # the pelvis-fixed direction facing `forward` unturned
+    assert np.allclose(profile.forward, [0, -1, 0])
+    cost = BalanceCost(profile, CostWeights(heading=10.0), 1.6, pelvis_forward=forward)
+    for angle in (0.0, 0.3, -0.5, 2.5):
+        s = _state(profile, pelvis_rotation=_turned(angle))
+        assert cost.terms(s)["heading"][0] == pytest.approx(abs(angle))
+        assert cost(s)[0] == pytest.approx(10.0 * abs(angle))
+    tilted = np.array([[1.0, 0, 0, 0, np.cos(0.4), -np.sin(0.4), 0, np.sin(0.4), np.cos(0.4)]])
+    assert cost.terms(_state(profile, pelvis_rotation=tilted))["heading"][0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="forward direction"):
+        BalanceCost(profile, CostWeights(heading=1.0), 1.6)
+
+
+def test_the_joint_velocity_term_is_the_norm_over_the_imitation_joints(profile):
+    qvel = np.zeros((1, profile.imitation_dof.max() + 1))
+    qvel[0, profile.imitation_dof[:2]] = [0.3, -0.4]
+    qvel[0, :6] = 5.0  # the root's velocities do not count
+    s = _state(profile, qvel=qvel)
+    assert BalanceCost(profile, CostWeights(joint_velocity=2.0), 1.6)(s)[0] == pytest.approx(1.0)
+    # off by default: the paper's cost of the same state
+    assert BalanceCost(profile, CostWeights(), 1.6)(s)[0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="lacks"):
+        BalanceCost(profile, CostWeights(joint_velocity=1.0), 1.6)(_state(profile))

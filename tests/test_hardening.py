@@ -36,6 +36,9 @@ BAD_SIMULATE = [
     (["--duration", "0.01"], "settles onto the floor"),
     (["--set", "planner.horizon=.inf"], "planner.horizon=inf: must be a finite number"),
     (["--set", "frame_rate=.inf"], "frame_rate=inf: must be a finite number"),
+    (["--set", "planner.execution=0.0125"], "planner.execution=0.0125: must be a whole number of steps"),
+    (["--set", "planner.horizon=0.05"], "planner.horizon=0.05: must be a whole number of steps of planner.rollout_timestep"),
+    (["--set", "planner.terminal_time=0.01"], "planner.terminal_time=0.01: must be a whole number of steps"),
     (["--set", "stop_after_fall=.nan"], "stop_after_fall=nan"),
     (["--seed", "-1"], "--seed -1"),
     (["--seed", "99999999999999999999"], "--seed 99999999999999999999"),
@@ -267,7 +270,7 @@ def test_a_summary_and_frames_of_different_runs_are_refused(tmp_path):
 
     out = tmp_path / "t.parquet"
     assert main(["simulate", "--quiet", "--seed", "1", "--duration", "0.05", "--out", str(out),
-                 "--set", "planner.particles=2", "--set", "planner.top_k=1", "--set", "planner.horizon=0.01"]) == 0
+                 "--set", "planner.particles=2", "--set", "planner.top_k=1", "--set", "planner.horizon=0.012"]) == 0
     assert load_trial(str(out)).row["seed"] == 1
     assert pq.read_schema(out).metadata[b"hbc.record_id"] == pq.read_schema(records.frames_path(out)).metadata[
         b"hbc.record_id"]

@@ -89,3 +89,25 @@ def test_a_terminal_term_adds_its_steps_and_changes_the_scores(injured):
         costs[t] = ro.costs(state, hbc.lengths_at(z)[:, rm.muscles])
         assert ro.terminal_steps == round(t / ro.model.opt.timestep)
     assert np.all(np.isfinite(costs[0.0])) and not np.allclose(costs[0.0], costs[0.02])
+
+
+def test_the_heading_and_joint_velocity_terms_reach_the_rollouts_welded_model(injured):
+    """The same targets roll out the same motion, so each optional term can only add to the
+    paper's cost; in the welded model it reads the rollout model's own pelvis and joints."""
+    from hbc import controllers
+    from hbc.config import apply_overrides
+    costs = {}
+    for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"]):
+        s = injured.with_values(apply_overrides(FAST, extra))
+        hbc = controllers.make("hbc", s)
+        assert hbc.rollout_model.reduced
+        data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
+        rm, ro = hbc.rollout_model, hbc.rollouts
+        state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+        rm.state(s.model, data, state)
+        z = np.repeat(s.profile.q_ref[s.profile.planned_qpos][None], ro.batch.nsim, axis=0)
+        costs[tuple(extra)] = ro.costs(state, hbc.lengths_at(z)[:, rm.muscles])
+    paper = costs[()]
+    assert np.all(np.isfinite(paper))
+    for extra in (("cost.heading=10",), ("cost.joint_velocity=3",)):
+        assert np.all(costs[extra] > paper)

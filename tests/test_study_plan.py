@@ -27,6 +27,9 @@ def tiny(extra: str = "") -> dict:
 BAD = [
     ("model: robot-dog", "unknown model or profile 'robot-dog'"),
     ("settings: {planner: {particles: 0}}", "planner.particles=0"),
+    ("settings: {planner: {horizon: 0.05}}", "planner.horizon=0.05: must be a whole number of steps"),
+    ("conditions: {injured: {trials: 1, settings: {planner: {execution: 0.0125}}}}",
+     "planner.execution=0.0125: must be a whole number of steps of the model's timestep (0.001 s)"),
     ("conditions: {injured: {trials: 1, muscle_force_scale: {quads.left: 0.5}}}", "no muscle group 'quads.left'"),
     ("analysis: {quiet_conditions: [nope]}", "no condition named 'nope'"),
     ("analysis: {reference_condition: nope}", "no condition named 'nope'"),
