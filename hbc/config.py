@@ -77,10 +77,12 @@ class CostWeights:
     com_position: float = 300.0
     com_velocity: float = 10.0
     imitation: float = 1.0
-    # not in the paper (0: off): |pelvis yaw from the start's facing| (rad), and |q̇| (rad/s)
-    # over C_I's joints, as MuJoCo MPC's standing tasks damp joint velocities
+    # not in the paper (0: off): |pelvis yaw from the start's facing| (rad), |q̇| (rad/s) over
+    # C_I's joints (as MuJoCo MPC's standing tasks damp joint velocities), and |distance
+    # between the feet − the natural posture's| (m)
     heading: float = 0.0
     joint_velocity: float = 0.0
+    stance: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -111,7 +111,8 @@ class HBC(MuscleLengthTracking):
         p = config.planner
         rm = self.rollout_model = rollout_model(model, profile, p.rollout_timestep, p.rollout_arms, exo, *setup.source)
         cost = (BalanceCost(rm.profile, config.cost, setup.cost.standing_height,
-                             pelvis_forward_local(rm.model, rm.profile)) if rm.reduced else setup.cost)
+                             pelvis_forward_local(rm.model, rm.profile), setup.cost.stance_width)
+                if rm.reduced else setup.cost)
         rollout_exo = ExoPolicy(rm.model, rm.profile, exo) if exo and rm.reduced else self.exo
         self.rollouts = Rollouts(rm.model, rm.profile, config, cost, rollout_exo, rm.believed(setup.believed))
         self.nz = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton

@@ -1,7 +1,8 @@
 """The balance cost C = w_H·C_H + w_R·C_R + w_Pc·C_Pc + w_Vc·C_Vc + w_I·C_I, vectorised
-over simulations (leading axis), and two terms the paper does not have, off by default:
-w_heading·|pelvis yaw from the start's facing| and w_qvel·|q̇| over the same joints as C_I
-(docs/status.md, "Standing to 60 s")."""
+over simulations (leading axis), and three terms the paper does not have, off by default:
+w_heading·|pelvis yaw from the start's facing|, w_qvel·|q̇| over the same joints as C_I, and
+w_stance·|distance between the feet − the natural posture's| (docs/status.md, "Standing to
+60 s")."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ import numpy as np
 from .config import CostWeights
 from .profile import Profile
 
-TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity")
+TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance")
 
 
 @dataclass
@@ -35,6 +36,12 @@ def support_point_positions(profile: Profile, xpos: np.ndarray, xmat: np.ndarray
     bodies, local = profile.support_bodies, profile.support_local
     rot = xmat[:, bodies].reshape(len(xmat), len(bodies), 3, 3)
     return xpos[:, bodies] + np.einsum("nmij,mj->nmi", rot, local)
+
+
+def stance_widths(profile: Profile, support_points: np.ndarray) -> np.ndarray:
+    """(n,) horizontal distance between the right and the left foot's support-point centroids."""
+    right, left = profile.feet_points
+    return _norm(support_points[:, right, :2].mean(axis=1) - support_points[:, left, :2].mean(axis=1))
 
 
 def _norm(x: np.ndarray) -> np.ndarray:
@@ -61,9 +68,10 @@ def at_capture_point(s: BalanceState, g: float) -> BalanceState:
 
 class BalanceCost:
     def __init__(self, profile: Profile, weights: CostWeights, standing_height: float,
-                 pelvis_forward: np.ndarray | None = None):
+                 pelvis_forward: np.ndarray | None = None, stance_width: float | None = None):
         """pelvis_forward: the pelvis-fixed direction that faces the profile's `forward` in the
-        natural posture (hbc.posture.pelvis_forward_local); the heading term needs it."""
+        natural posture (hbc.posture.pelvis_forward_local); the heading term needs it.
+        stance_width: the natural posture's (hbc.model.stance_width); the stance term needs it."""
         self.profile = profile
         self.weights = weights
         self.standing_height = standing_height  # head-to-feet height of the natural posture
@@ -72,6 +80,9 @@ class BalanceCost:
         if weights.heading and pelvis_forward is None:
             raise ValueError("the heading term needs the pelvis's forward direction")
         self.pelvis_forward = pelvis_forward
+        if weights.stance and stance_width is None:
+            raise ValueError("the stance term needs the natural stance width and the profile's feet (_r/_l points)")
+        self.stance_width = stance_width
         facing = np.asarray(profile.forward, float)[:2]
         self.facing = facing / np.linalg.norm(facing)
 
@@ -100,6 +111,8 @@ class BalanceCost:
             out["heading"] = self.heading(s)
         if "joint_velocity" in names and s.qvel is not None:
             out["joint_velocity"] = _norm(s.qvel[:, self.profile.imitation_dof])
+        if "stance" in names and self.stance_width is not None:
+            out["stance"] = np.abs(stance_widths(self.profile, feet) - self.stance_width)
         return out
 
     def __call__(self, s: BalanceState) -> np.ndarray:

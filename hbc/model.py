@@ -9,7 +9,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from .cost import support_point_positions
+from .cost import stance_widths, support_point_positions
 from .errors import HbcError
 from .mj import object_id, posed
 from .profile import Profile, load_profile_file, resolve, root_joints
@@ -197,11 +197,23 @@ def place_on_ground(model: mujoco.MjModel, data: mujoco.MjData, profile: Profile
     data.qpos[adr] += sign * (profile.ground_clearance - gap)
 
 
-def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
-    """Head height above the feet in the natural standing posture (the cost's C_H target)."""
+def _natural_support_points(model: mujoco.MjModel, profile: Profile):
     placed = mujoco.MjData(model)
     placed.qpos[:] = profile.q_ref
     place_on_ground(model, placed, profile)
     ref = posed(model, placed.qpos)
-    ref_points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])[0]
-    return float(ref.xpos[profile.head, 2] - ref_points[:, 2].mean())
+    return ref, support_point_positions(profile, ref.xpos[None], ref.xmat[None])
+
+
+def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
+    """Head height above the feet in the natural standing posture (the cost's C_H target)."""
+    ref, points = _natural_support_points(model, profile)
+    return float(ref.xpos[profile.head, 2] - points[0, :, 2].mean())
+
+
+def stance_width(model: mujoco.MjModel, profile: Profile) -> float | None:
+    """Horizontal distance between the feet's support-point centroids in the natural posture
+    (the stance term's target); None when the profile does not say which point is which foot."""
+    if profile.feet_points is None:
+        return None
+    return float(stance_widths(profile, _natural_support_points(model, profile)[1])[0])

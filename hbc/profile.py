@@ -102,6 +102,14 @@ class Profile:
         """(m, 3) each support point in its body's frame."""
         return np.stack([p.pos for p in self.support_points])
 
+    @functools.cached_property
+    def feet_points(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Support points of the right and of the left foot (by the names' _r/_l suffix), or
+        None when the names do not say."""
+        right = [i for i, p in enumerate(self.support_points) if p.name.endswith("_r")]
+        left = [i for i, p in enumerate(self.support_points) if p.name.endswith("_l")]
+        return (np.array(right), np.array(left)) if right and left else None
+
     def muscle_ids(self, group: str, side: str | None = None) -> np.ndarray:
         sides = self.muscle_groups[group]
         if side is None:

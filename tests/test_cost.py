@@ -89,3 +89,21 @@ def test_the_joint_velocity_term_is_the_norm_over_the_imitation_joints(profile):
     assert BalanceCost(profile, CostWeights(), 1.6)(s)[0] == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="lacks"):
         BalanceCost(profile, CostWeights(joint_velocity=1.0), 1.6)(_state(profile))
+
+
+def test_the_stance_term_is_the_change_in_distance_between_the_feet(profile):
+    right, left = profile.feet_points
+    assert [profile.support_points[i].name[-2:] for i in right] == ["_r"] * len(right)
+    cost = BalanceCost(profile, CostWeights(stance=100.0), 1.6, stance_width=0.1)
+    s = _state(profile)  # _state's right points (0-2) at y = 0, 0.1, 0; left (3-5) at 0.1, 0, 0.1
+    points = s.support_points.copy()
+    wide = points.copy()
+    wide[:, left, 0] += 0.3  # the left foot 30 cm further along x
+    centroid = lambda p, i: p[0, i, :2].mean(axis=0)
+    width = np.linalg.norm(centroid(wide, right) - centroid(wide, left))
+    assert cost.terms(_state(profile, support_points=wide))["stance"][0] == pytest.approx(abs(width - 0.1))
+    natural = np.linalg.norm(centroid(points, right) - centroid(points, left))
+    at_target = BalanceCost(profile, CostWeights(stance=100.0), 1.6, stance_width=natural)
+    assert at_target(s)[0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="natural stance width"):
+        BalanceCost(profile, CostWeights(stance=1.0), 1.6)

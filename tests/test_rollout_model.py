@@ -91,13 +91,13 @@ def test_a_terminal_term_adds_its_steps_and_changes_the_scores(injured):
     assert np.all(np.isfinite(costs[0.0])) and not np.allclose(costs[0.0], costs[0.02])
 
 
-def test_the_heading_and_joint_velocity_terms_reach_the_rollouts_welded_model(injured):
+def test_the_heading_joint_velocity_and_stance_terms_reach_the_rollouts_welded_model(injured):
     """The same targets roll out the same motion, so each optional term can only add to the
     paper's cost; in the welded model it reads the rollout model's own pelvis and joints."""
     from hbc import controllers
     from hbc.config import apply_overrides
     costs = {}
-    for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"]):
+    for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"], ["cost.stance=100"]):
         s = injured.with_values(apply_overrides(FAST, extra))
         hbc = controllers.make("hbc", s)
         assert hbc.rollout_model.reduced
@@ -109,5 +109,5 @@ def test_the_heading_and_joint_velocity_terms_reach_the_rollouts_welded_model(in
         costs[tuple(extra)] = ro.costs(state, hbc.lengths_at(z)[:, rm.muscles])
     paper = costs[()]
     assert np.all(np.isfinite(paper))
-    for extra in (("cost.heading=10",), ("cost.joint_velocity=3",)):
+    for extra in (("cost.heading=10",), ("cost.joint_velocity=3",), ("cost.stance=100",)):
         assert np.all(costs[extra] > paper)
