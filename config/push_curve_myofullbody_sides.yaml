@@ -13,8 +13,11 @@ base_seed: 2026
 duration: 3.0
 trials_per_shard: 2
 threads_per_trial: 1
+# as measured: the settings of the forward curve (before the 0.6 s horizon and the heading
+# and stance terms)
 settings:
   planner: {horizon: 0.8, terminal_time: 0.0}
+  cost: {heading: 0, stance: 0}
 conditions:
   healthy: {trials: 1}
 push_curve:

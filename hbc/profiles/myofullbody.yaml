@@ -15,6 +15,14 @@ settings:                       # this model's own defaults (a user's --config/-
     # terminal term stood 14 of 20 (docs/status.md, issue 15's second part)
     horizon: 0.6
     terminal_time: 0.2
+  cost:
+    # two terms the paper does not have: the pelvis's yaw from its start facing (rad) and the
+    # change in distance between the feet (m). Ten 60 s trials (seeds 101-110) stood 3 of 10
+    # with them against 0 of 10, 23 s longer [+10, +35] paired by seed, with the stance kept
+    # under 43 cm where it split to 80; seeds 1-20 (5 s) 19 of 20 against 18, the push test's
+    # seeds 1-12 4 of 12 against 2, at the same speed (docs/status.md, "heading and stance terms")
+    heading: 30
+    stance: 100
 bodies:
   head: head
   pelvis: pelvis
