@@ -52,7 +52,9 @@ class TrialSetup:
 
     def with_values(self, values: dict | None) -> "TrialSetup":
         """The same model with other settings over the profile's."""
-        return dataclasses.replace(self, config=effective_config(self.profile.raw.get("settings"), values))
+        config = effective_config(self.profile.raw.get("settings"), values)
+        check_step_multiples(config, self.model.opt.timestep)
+        return dataclasses.replace(self, config=config)
 
 
 def check_step_multiples(config: HbcConfig, timestep: float) -> None:

@@ -64,12 +64,17 @@ def test_controller_drives_a_welded_model_toward_a_target_posture(welded):
     assert np.all((d.ctrl[ctrl.ids] >= 0) & (d.ctrl[ctrl.ids] <= 1))
 
 
+# the paper's cost (MyoFullBody's profile adds heading and stance terms): which muscles a
+# 0.1 s plan pulls, and so how often the weakened one saturates, depends on the cost's terms
+PAPER_COST = {"heading": 0, "stance": 0}
+
+
 def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
     import pyarrow.parquet as pq
 
     from hbc.model import Condition
 
-    fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
+    fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}, "cost": PAPER_COST}
     share = {}
     for name, factor in (("healthy", None), ("injured", 0.3), ("gone", 0.001), ("none", 0.0)):
         scale = {"recfem_l": factor} if factor is not None else {}
@@ -87,7 +92,7 @@ def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscl
 
     from hbc.model import Condition
 
-    fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}}
+    fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}, "cost": PAPER_COST}
     rows = {}
     for knows in (True, False):
         values = {**fast, "controller": {"knows_injury": knows}}

@@ -97,8 +97,9 @@ def test_the_heading_joint_velocity_and_stance_terms_reach_the_rollouts_welded_m
     from hbc import controllers
     from hbc.config import apply_overrides
     costs = {}
+    paper = ["cost.heading=0", "cost.stance=0"]  # MyoFullBody's profile sets both
     for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"], ["cost.stance=100"]):
-        s = injured.with_values(apply_overrides(FAST, extra))
+        s = injured.with_values(apply_overrides(FAST, paper + extra))
         hbc = controllers.make("hbc", s)
         assert hbc.rollout_model.reduced
         data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
