@@ -1,8 +1,8 @@
 """The balance cost C = w_H·C_H + w_R·C_R + w_Pc·C_Pc + w_Vc·C_Vc + w_I·C_I, vectorised
-over simulations (leading axis), and three terms the paper does not have, off by default:
-w_heading·|pelvis yaw from the start's facing|, w_qvel·|q̇| over the same joints as C_I, and
-w_stance·|distance between the feet − the natural posture's| (docs/status.md, "Standing to
-60 s")."""
+over simulations (leading axis), and three terms the paper does not have, off by default
+(MyoFullBody's profile sets the first and the last): w_heading·|pelvis yaw from the start's
+facing|, w_qvel·|q̇| over the same joints as C_I, and w_stance·|distance between the feet −
+the natural posture's| (docs/status.md, "Standing to 60 s: heading and stance terms")."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import CostWeights
+from .errors import ConfigError
 from .profile import Profile
 
 TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance")
@@ -78,10 +79,12 @@ class BalanceCost:
         self.w = np.array([getattr(weights, t) for t in TERMS])
         self.imitation_ref = profile.q_ref[profile.imitation_qpos]
         if weights.heading and pelvis_forward is None:
-            raise ValueError("the heading term needs the pelvis's forward direction")
+            raise ValueError("the heading term needs the pelvis's forward direction")  # a caller's slip
         self.pelvis_forward = pelvis_forward
         if weights.stance and stance_width is None:
-            raise ValueError("the stance term needs the natural stance width and the profile's feet (_r/_l points)")
+            raise ConfigError(f"bad config value cost.stance={weights.stance!r}: the stance term needs the natural "
+                              "stance width, and the profile's support points do not say which foot they are on "
+                              "(names ending _r and _l)")
         self.stance_width = stance_width
         facing = np.asarray(profile.forward, float)[:2]
         self.facing = facing / np.linalg.norm(facing)

@@ -82,4 +82,6 @@ def prepare(model_name: str | None = None, condition: Condition | None = None, v
     if not config.controller.knows_injury and any(f < 1 for f in applied.values()):
         believed = MuscleParams.from_model(load_model(profile_source(model_name, profile_path), model_path,
                                                       exo=condition.exo))
-    return TrialSetup(model, profile, condition, applied, config, believed, (model_name, model_path, profile_path))
+    setup = TrialSetup(model, profile, condition, applied, config, believed, (model_name, model_path, profile_path))
+    setup.cost  # its terms checked against the profile before any compute
+    return setup

@@ -105,5 +105,6 @@ def test_the_stance_term_is_the_change_in_distance_between_the_feet(profile):
     natural = np.linalg.norm(centroid(points, right) - centroid(points, left))
     at_target = BalanceCost(profile, CostWeights(stance=100.0), 1.6, stance_width=natural)
     assert at_target(s)[0] == pytest.approx(0.0, abs=1e-12)
-    with pytest.raises(ValueError, match="natural stance width"):
+    from hbc.errors import ConfigError
+    with pytest.raises(ConfigError, match="cost.stance=1.0: the stance term needs the natural stance width"):
         BalanceCost(profile, CostWeights(stance=1.0), 1.6)

@@ -75,6 +75,20 @@ def test_a_profile_naming_what_the_model_lacks_fails_at_load(tmp_path, edit, mes
         build("myofullbody", profile_path=_edited(tmp_path, edit))
 
 
+def test_a_stance_term_needs_support_points_that_name_their_foot(tmp_path):
+    from hbc.errors import ConfigError
+    from hbc.trial_setup import prepare
+
+    def unnamed(r):
+        for i, point in enumerate(r["support_points"]):
+            point["name"] = f"point{i}"
+
+    path = _edited(tmp_path, unnamed)
+    with pytest.raises(ConfigError, match="cost.stance=100.0: the stance term needs"):
+        prepare("myofullbody", profile_path=path)  # the profile's own settings weigh it
+    assert prepare("myofullbody", values={"cost": {"stance": 0}}, profile_path=path).cost.stance_width is None
+
+
 @pytest.mark.parametrize("name", ["myofullbody", "ms-human-700"])
 def test_natural_posture_has_flat_feet_and_the_com_over_them(name, ms_human_path):
     if name == "ms-human-700" and ms_human_path is None:
