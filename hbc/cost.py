@@ -72,11 +72,12 @@ class BalanceCost:
                  pelvis_forward: np.ndarray | None = None, stance_width: float | None = None):
         """pelvis_forward: the pelvis-fixed direction that faces the profile's `forward` in the
         natural posture (hbc.posture.pelvis_forward_local); the heading term needs it.
-        stance_width: the natural posture's (hbc.model.stance_width); the stance term needs it."""
+        stance_width: the natural posture's (hbc.model.natural_stance); the stance term needs it."""
         self.profile = profile
         self.weights = weights
         self.standing_height = standing_height  # head-to-feet height of the natural posture
         self.w = np.array([getattr(weights, t) for t in TERMS])
+        self.weighted = tuple((t, w) for t, w in zip(TERMS, self.w) if w)
         self.imitation_ref = profile.q_ref[profile.imitation_qpos]
         if weights.heading and pelvis_forward is None:
             raise ValueError("the heading term needs the pelvis's forward direction")  # a caller's slip
@@ -119,12 +120,10 @@ class BalanceCost:
         return out
 
     def __call__(self, s: BalanceState) -> np.ndarray:
-        weighted = tuple(t for t, w in zip(TERMS, self.w) if w)
-        terms = self.terms(s, weighted)
+        terms = self.terms(s, tuple(t for t, _ in self.weighted))
         total = np.zeros(len(s.com))
-        for t, w in zip(TERMS, self.w):
-            if w:
-                if t not in terms:
-                    raise ValueError(f"cost term {t} is weighted but the state lacks what it reads")
-                total += w * terms[t]
+        for t, w in self.weighted:
+            if t not in terms:
+                raise ValueError(f"cost term {t} is weighted but the state lacks what it reads")
+            total += w * terms[t]
         return total

@@ -197,23 +197,14 @@ def place_on_ground(model: mujoco.MjModel, data: mujoco.MjData, profile: Profile
     data.qpos[adr] += sign * (profile.ground_clearance - gap)
 
 
-def _natural_support_points(model: mujoco.MjModel, profile: Profile):
+def natural_stance(model: mujoco.MjModel, profile: Profile) -> tuple[float, float | None]:
+    """The cost's targets from the natural standing posture placed on the floor: the head's
+    height above the feet (C_H), and the horizontal distance between the feet's support-point
+    centroids (the stance term; None when the profile does not say which point is which foot)."""
     placed = mujoco.MjData(model)
     placed.qpos[:] = profile.q_ref
     place_on_ground(model, placed, profile)
     ref = posed(model, placed.qpos)
-    return ref, support_point_positions(profile, ref.xpos[None], ref.xmat[None])
-
-
-def standing_height(model: mujoco.MjModel, profile: Profile) -> float:
-    """Head height above the feet in the natural standing posture (the cost's C_H target)."""
-    ref, points = _natural_support_points(model, profile)
-    return float(ref.xpos[profile.head, 2] - points[0, :, 2].mean())
-
-
-def stance_width(model: mujoco.MjModel, profile: Profile) -> float | None:
-    """Horizontal distance between the feet's support-point centroids in the natural posture
-    (the stance term's target); None when the profile does not say which point is which foot."""
-    if profile.feet_points is None:
-        return None
-    return float(stance_widths(profile, _natural_support_points(model, profile)[1])[0])
+    points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])
+    height = float(ref.xpos[profile.head, 2] - points[0, :, 2].mean())
+    return height, (float(stance_widths(profile, points)[0]) if profile.feet_points is not None else None)

@@ -11,6 +11,8 @@ import hashlib
 import math
 import sys
 
+import mujoco
+
 from .config import effective_config
 from .controllers import check_name
 from .errors import ConfigError
@@ -102,8 +104,6 @@ def check_study(study: dict, config_files=()) -> dict:
     from .model import contact_options, load_model, model_xml_path
     from .profile import load_profile_file
     from .trial_setup import check_step_multiples
-
-    import mujoco
 
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
         read_yaml(path, "study config")

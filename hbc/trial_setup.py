@@ -13,7 +13,7 @@ import mujoco
 from .config import HbcConfig, effective_config
 from .errors import ConfigError
 from .cost import BalanceCost
-from .model import Condition, build, load_model, profile_source, stance_width, standing_height
+from .model import Condition, build, load_model, natural_stance, profile_source
 from .muscle import MuscleParams
 from .posture import PostureKinematics, pelvis_forward_local
 from .profile import Profile
@@ -42,8 +42,8 @@ class TrialSetup:
 
     @functools.cached_property
     def cost(self) -> BalanceCost:
-        return BalanceCost(self.profile, self.config.cost, standing_height(self.model, self.profile),
-                           pelvis_forward_local(self.model, self.profile), stance_width(self.model, self.profile))
+        height, width = natural_stance(self.model, self.profile)
+        return BalanceCost(self.profile, self.config.cost, height, pelvis_forward_local(self.model, self.profile), width)
 
     def with_condition(self, condition: Condition) -> "TrialSetup":
         """The same built model under another condition that changes nothing in the model
