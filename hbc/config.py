@@ -79,10 +79,13 @@ class CostWeights:
     imitation: float = 1.0
     # not in the paper (0: off): |pelvis yaw from the start's facing| (rad), |q̇| (rad/s) over
     # C_I's joints (as MuJoCo MPC's standing tasks damp joint velocities), and |distance
-    # between the feet − the natural posture's| (m)
+    # between the feet − the natural posture's| (m), and the mean horizontal travel of the
+    # support points from where they stood when the rollout began (m; rollouts only: a plan's
+    # steps and slides, 0 for a recorded frame)
     heading: float = 0.0
     joint_velocity: float = 0.0
     stance: float = 0.0
+    foot_travel: float = 0.0
 
 
 @dataclass(frozen=True)

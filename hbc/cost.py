@@ -1,8 +1,10 @@
 """The balance cost C = w_H·C_H + w_R·C_R + w_Pc·C_Pc + w_Vc·C_Vc + w_I·C_I, vectorised
-over simulations (leading axis), and three terms the paper does not have, off by default
+over simulations (leading axis), and four terms the paper does not have, off by default
 (MyoFullBody's profile sets the first and the last): w_heading·|pelvis yaw from the start's
 facing|, w_qvel·|q̇| over the same joints as C_I, and w_stance·|distance between the feet −
-the natural posture's| (docs/status.md, "Standing to 60 s: heading and stance terms")."""
+the natural posture's| (docs/status.md, "Standing to 60 s: heading and stance terms"), and
+w_travel·(mean horizontal travel of the support points since the rollout began), which only
+a rollout has (0 for a recorded frame)."""
 
 from __future__ import annotations
 
@@ -15,7 +17,8 @@ from .config import CostWeights
 from .errors import ConfigError
 from .profile import Profile
 
-TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance")
+TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance",
+         "foot_travel")
 
 
 @dataclass
@@ -30,6 +33,7 @@ class BalanceState:
     qpos: np.ndarray  # (n, nq)
     pelvis_rotation: np.ndarray | None = None  # (n, 9) row-major, for the heading term
     qvel: np.ndarray | None = None  # (n, nv), for the joint-velocity term
+    support_start: np.ndarray | None = None  # (n, m, 2) where the support points stood when the rollout began
 
 
 def support_point_positions(profile: Profile, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
@@ -117,6 +121,9 @@ class BalanceCost:
             out["joint_velocity"] = _norm(s.qvel[:, self.profile.imitation_dof])
         if "stance" in names and self.stance_width is not None:
             out["stance"] = np.abs(stance_widths(self.profile, feet) - self.stance_width)
+        if "foot_travel" in names:
+            out["foot_travel"] = (np.zeros(len(s.com)) if s.support_start is None
+                                  else _norm(feet[..., :2] - s.support_start).mean(axis=-1))
         return out
 
     def __call__(self, s: BalanceState) -> np.ndarray:

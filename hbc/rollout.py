@@ -9,7 +9,7 @@ import numpy as np
 
 from .config import HbcConfig
 from .controller import LowLevelController
-from .cost import BalanceCost, at_capture_point, state_from_arrays
+from .cost import BalanceCost, at_capture_point, state_from_arrays, support_point_positions
 from .exo import ExoPolicy
 from .profile import Profile
 
@@ -71,6 +71,8 @@ class Rollouts:
         total = np.zeros(n)
         dead = np.zeros(n, bool)
         com_prev = self.com[:, 0, :2].copy()
+        support_start = (support_point_positions(self.profile, self.xpos, self.xmat)[..., :2]
+                         if self.cost.weights.foot_travel else None)
         dt = self.model.opt.timestep
         for k in range(self.steps):
             u = self.controller.control(target_length, self.length[:, self.ids],
@@ -91,6 +93,7 @@ class Rollouts:
                 com_trace[k] = self.com[:, 0]
             s = state_from_arrays(self.profile, self.xpos, self.xmat, self.com, self.qpos,
                                   (com_xy - com_prev) / dt, self.cost_qvel)
+            s.support_start = support_start
             com_prev = com_xy.copy()
             total += self.cost(s)
         if self.terminal_steps:
