@@ -12,9 +12,10 @@ duration: 3.0
 trials_per_shard: 2
 threads_per_trial: 1
 # as measured (docs/status.md): before MyoFullBody's profile moved to a 0.6 s horizon with a
-# terminal term and its heading and stance terms; drop these to run the curve at today's defaults
+# terminal term, its heading and stance terms and λ = 1; drop these to run the curve at
+# today's defaults
 settings:
-  planner: {horizon: 0.8, terminal_time: 0.0}
+  planner: {horizon: 0.8, terminal_time: 0.0, temperature: 0.1}
   cost: {heading: 0, stance: 0}
 conditions:
   healthy: {trials: 1}

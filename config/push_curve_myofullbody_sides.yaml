@@ -13,10 +13,10 @@ base_seed: 2026
 duration: 3.0
 trials_per_shard: 2
 threads_per_trial: 1
-# as measured: the settings of the forward curve (before the 0.6 s horizon and the heading
-# and stance terms)
+# as measured: the settings of the forward curve (before the 0.6 s horizon, the heading
+# and stance terms and λ = 1)
 settings:
-  planner: {horizon: 0.8, terminal_time: 0.0}
+  planner: {horizon: 0.8, terminal_time: 0.0, temperature: 0.1}
   cost: {heading: 0, stance: 0}
 conditions:
   healthy: {trials: 1}

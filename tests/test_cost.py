@@ -108,3 +108,17 @@ def test_the_stance_term_is_the_change_in_distance_between_the_feet(profile):
     from hbc.errors import ConfigError
     with pytest.raises(ConfigError, match="cost.stance=1.0: the stance term needs the natural stance width"):
         BalanceCost(profile, CostWeights(stance=1.0), 1.6)
+
+
+def test_foot_travel_is_the_mean_horizontal_travel_of_the_support_points_since_the_rollout_began(profile):
+    cost = BalanceCost(profile, CostWeights(foot_travel=300.0), 1.6)
+    s = _state(profile)
+    start = s.support_points[..., :2].copy()
+    moved = s.support_points.copy()
+    moved[:, 0, :2] += [0.03, 0.04]  # one point 5 cm along the floor
+    moved[:, 1, 2] += 0.2  # another lifted 20 cm: height is not travel
+    travelled = _state(profile, support_points=moved, support_start=start)
+    assert cost.terms(travelled)["foot_travel"][0] == pytest.approx(0.05 / len(profile.support_points))
+    assert cost(_state(profile, support_start=start))[0] == pytest.approx(0.0, abs=1e-12)
+    # a recorded frame has no rollout start: the term adds nothing there
+    assert cost.terms(_state(profile, support_points=moved))["foot_travel"][0] == 0.0

@@ -15,6 +15,12 @@ settings:                       # this model's own defaults (a user's --config/-
     # terminal term stood 14 of 20 (docs/status.md, issue 15's second part)
     horizon: 0.6
     terminal_time: 0.2
+    # λ 10x the global 0.1, near the cost gaps between the best samples (about 1-3): at 0.1 the
+    # update put a median weight of 1.000 on the best sample, a greedy jump. Ten 60 s trials
+    # (seeds 101-110) stood 6 of 10 against 3 of 10, falls 0.49 against 1.08 a minute of
+    # standing, foot steps 8 against 29 a minute; seeds 1-20 (5 s) 20 of 20 against 19, the
+    # push test's seeds 1-12 3 of 12 against 4 (docs/status.md, "the planner's temperature")
+    temperature: 1.0
   cost:
     # two terms the paper does not have: the pelvis's yaw from its start facing (rad) and the
     # change in distance between the feet (m). Ten 60 s trials (seeds 101-110) stood 3 of 10
