@@ -54,12 +54,13 @@ def _norm(x: np.ndarray) -> np.ndarray:
     return np.sqrt(np.add.reduce(x * x, axis=-1))
 
 
-def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity, qvel=None) -> BalanceState:
+def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity, qvel=None,
+                      support_start=None) -> BalanceState:
     return BalanceState(
         head=xpos[:, profile.head], pelvis=xpos[:, profile.pelvis],
         support_points=support_point_positions(profile, xpos, xmat),
         com=subtree_com[:, 0], com_velocity=com_velocity, qpos=qpos,
-        pelvis_rotation=xmat[:, profile.pelvis], qvel=qvel,
+        pelvis_rotation=xmat[:, profile.pelvis], qvel=qvel, support_start=support_start,
     )
 
 

@@ -92,8 +92,7 @@ class Rollouts:
             if com_trace is not None:
                 com_trace[k] = self.com[:, 0]
             s = state_from_arrays(self.profile, self.xpos, self.xmat, self.com, self.qpos,
-                                  (com_xy - com_prev) / dt, self.cost_qvel)
-            s.support_start = support_start
+                                  (com_xy - com_prev) / dt, self.cost_qvel, support_start)
             com_prev = com_xy.copy()
             total += self.cost(s)
         if self.terminal_steps:
