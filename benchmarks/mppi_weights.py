@@ -23,7 +23,7 @@ from hbc.trial import run_trial  # noqa: E402
 from hbc.trial_setup import prepare  # noqa: E402
 
 
-def measure(model: str, seed: int, duration: float, setting: str | None) -> dict:
+def measure(model: str, seed: int, duration: float, setting: str | None, model_path: str | None = None) -> dict:
     plans = []
     update = planner.MPPI.update
 
@@ -39,7 +39,7 @@ def measure(model: str, seed: int, duration: float, setting: str | None) -> dict
     planner.MPPI.update = recording
     try:
         values = apply_overrides({}, ["planner.threads=1"] + ([setting] if setting else []))
-        setup = prepare(model, values=values)
+        setup = prepare(model, values=values, model_path=model_path)
         run_trial(setup, controllers.make("hbc", setup), seed, duration)
     finally:
         planner.MPPI.update = update
@@ -53,12 +53,13 @@ def measure(model: str, seed: int, duration: float, setting: str | None) -> dict
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--model", default="myofullbody")
+    ap.add_argument("--model-path", help="MJCF file of the model (ms-human-700)")
     ap.add_argument("--seed", type=int, default=109)
     ap.add_argument("--duration", type=float, default=3.0)
     ap.add_argument("--set", action="append", default=[], help="one setting per run, e.g. planner.temperature=1")
     args = ap.parse_args()
     for setting in args.set or [None]:
-        r = measure(args.model, args.seed, args.duration, setting)
+        r = measure(args.model, args.seed, args.duration, setting, args.model_path)
         print(f"{r['setting']:28s} plans {r['plans']:4d}  best sample's weight: median {r['top_weight_median']:.4f}, "
               f"over 0.9 in {100 * r['top_weight_over_0.9']:.0f} %  mean particle best in "
               f"{100 * r['mean_particle_best']:.0f} %  cost gap to 2nd, 3rd (median) "
