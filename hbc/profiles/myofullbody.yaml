@@ -17,10 +17,10 @@ settings:                       # this model's own defaults (a user's --config/-
     terminal_time: 0.2
     # λ 30x the global 0.1, above the cost gaps between the best samples (about 1-3): at 0.1
     # the update put a median weight of 1.000 on the best sample, a greedy jump. Ten 60 s
-    # trials (seeds 101-110) stood 9 of 10 at λ 3, 6 of 10 at 1, 3 of 10 at 0.1; falls 0.10,
-    # 0.49 and 1.08 a minute of standing; seeds 1-20 (5 s) 20 of 20 at 3 and 1, 19 of 20 at
-    # 0.1; the push test's seeds 1-12 4, 3 and 4 of 12 (docs/status.md, "the planner's
-    # temperature")
+    # trials (seeds 101-110) stood 9 of 10 at λ 3 (seeds 101-120: 18 of 20), 6 of 10 at 1 and
+    # 3 of 10 at 0.1; falls 0.10, 0.49 and 1.08 a minute of standing; seeds 1-20 (5 s) 20 of 20
+    # at 3 and 1, 19 of 20 at 0.1; the push test's seeds 1-12 4, 3 and 4 of 12 (docs/status.md,
+    # "the planner's temperature" and "λ = 3 at 20 seeds")
     temperature: 3.0
   cost:
     # two terms the paper does not have: the pelvis's yaw from its start facing (rad) and the
