@@ -30,7 +30,27 @@ def first_above(t, x, bound):
     return float(t[k[0]]) if len(k) else None
 
 
-def trial_drift(summary: Path, model, q_ref, heels: tuple[int, int], toes: tuple[int, int]) -> dict:
+def pelvis_yaw(model, q: np.ndarray, pelvis: int) -> np.ndarray:
+    """Degrees turned about the vertical since the first frame: from the free joint's quaternion
+    where the root is a free joint (MyoFullBody), else from the pelvis body's rotation relative
+    to its first frame's (MS-Human-700's root is slide and hinge joints)."""
+    free = [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    if free:
+        w, x, y, z = q[:, model.jnt_qposadr[free[0]] + 3:model.jnt_qposadr[free[0]] + 7].T
+        yaw = np.degrees(np.unwrap(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))))
+        return yaw - yaw[0]
+    d = mujoco.MjData(model)
+    rot = np.empty((len(q), 3, 3))
+    for i, qi in enumerate(q):
+        d.qpos[:] = qi
+        mujoco.mj_kinematics(model, d)
+        rot[i] = d.xmat[pelvis].reshape(3, 3)
+    rel = rot @ rot[0].T
+    yaw = np.degrees(np.unwrap(np.arctan2(rel[:, 1, 0], rel[:, 0, 0])))
+    return yaw - yaw[0]
+
+
+def trial_drift(summary: Path, model, q_ref, heels: tuple[int, int], toes: tuple[int, int], pelvis: int) -> dict:
     row = pl.read_parquet(summary).row(0, named=True)
     frames = pl.read_parquet(summary.with_suffix(".frames.parquet"),
                              columns=["time", "qpos", "support_points", "points_in_contact"])
@@ -38,10 +58,7 @@ def trial_drift(summary: Path, model, q_ref, heels: tuple[int, int], toes: tuple
     end = row["fall_onset_time"] if row["fall_onset_time"] is not None else t[-1]
     before = t < end
     q = np.stack(frames["qpos"].to_numpy())
-    root = model.jnt_qposadr[next(j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE)]
-    w, x, y, z = q[:, root + 3:root + 7].T
-    yaw = np.degrees(np.unwrap(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))))
-    yaw = np.abs(yaw - yaw[0])
+    yaw = np.abs(pelvis_yaw(model, q, pelvis))
     points = np.stack(frames["support_points"].to_numpy()).reshape(len(t), -1, 3)
 
     def heading(h, o):
@@ -78,7 +95,7 @@ def main():
     names = [p.name for p in setup.profile.support_points]
     heels = tuple(names.index(n) for n in ("heel_r", "heel_l"))
     toes = tuple(names.index(n) for n in ("toe_r", "toe_l"))
-    rows = [{**trial_drift(s, setup.model, setup.profile.q_ref, heels, toes), "settings": a.label}
+    rows = [{**trial_drift(s, setup.model, setup.profile.q_ref, heels, toes, setup.profile.pelvis), "settings": a.label}
             for s in sorted(a.summaries)]
     table = pl.DataFrame(rows)
     if a.out:
