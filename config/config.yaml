@@ -71,14 +71,17 @@ exoskeleton:
 # seeded start states; a trial ends at the limit or 1 s after a fall. The paper's limit is
 # 60 s (config/paper.yaml), but one 60 s HBC trial that stands takes about 20 min on a core
 # here (1167 s measured), so the default study stops at 10 s. SAC (stable-baselines3) learns
-# on the muscle controls with reward alive bonus − cost within `sac.timesteps` decisions (every 10 ms);
+# on the muscle controls (MyoSuite's sigmoid map of its actions) with reward alive bonus − cost
+# within `sac.timesteps` decisions (every 10 ms);
 # measured 25-50 ms a step here, so the default budget is a few minutes and far short of
-# learning to stand (config/paper.yaml: 10⁶ steps, 20 trials).
+# learning to stand (config/paper.yaml: 10⁶ steps, 20 trials). DynSyn (hbc/dynsyn.py) is SAC
+# on muscle groups found from random-motion rollouts, with the same budget and reward.
 baselines:
-  controllers: [hbc, posture, passive, sac]
+  controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 2
   duration: 10.0
   sac: {timesteps: 4000, episode_seconds: 5.0, learning_starts: 1000, seed: 0}
+  dynsyn: {seconds: 20.0}   # of random motion for the groups; 119 groups of MyoFullBody's 416 muscles
 
 analysis:
   settle_time: 0.5          # s at the start of a trial left out of standing statistics

@@ -65,10 +65,11 @@ exoskeleton:
 
 # standing duration against baselines, to the paper's 60 s limit
 baselines:
-  controllers: [hbc, posture, passive, sac]
+  controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 20
   duration: 60.0
-  sac: {timesteps: 1000000, episode_seconds: 10.0, learning_starts: 10000, seed: 0}
+  sac: {timesteps: 1000000, episode_seconds: 10.0, learning_starts: 10000, seed: 0}  # DynSyn's budget too
+  dynsyn: {seconds: 20.0}
 
 analysis:
   settle_time: 0.5

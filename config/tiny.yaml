@@ -32,10 +32,11 @@ exoskeleton:
            push: {times: [0.01], force: 100.0, duration: 0.02}}
   push_test: {without: exo_off, with: exo_on}
 baselines:
-  controllers: [hbc, posture, passive, sac]
+  controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 1
   duration: 0.06
   sac: {timesteps: 60, learning_starts: 20, batch_size: 16, episode_seconds: 0.05}
+  dynsyn: {seconds: 0.5}
 
 analysis:
   settle_time: 0.0

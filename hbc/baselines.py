@@ -1,6 +1,6 @@
 """Standing duration of HBC against baselines on the same model, cost and seeded start states:
 passive (no muscle control), posture hold (the low-level controller tracking the natural
-posture, no planner) and SAC. Duration = time until a fall starts, or the trial's limit."""
+posture, no planner), SAC and DynSyn. Duration = time until a fall starts, or the trial's limit."""
 
 from __future__ import annotations
 
@@ -15,6 +15,6 @@ def evaluate(controller: str, model_name: str, model_path, seeds: list[int], dur
     """Seeded trials of one controller, written as a trial table (no frames)."""
     controllers.check_name(controller, "baseline controller")
     setup = prepare(model_name, Condition(controller), values, model_path)
-    options = {"policy": policy, "sac_settings": sac_settings} if controller == "sac" else {}
+    options = {"policy": policy, "sac_settings": sac_settings} if controller in controllers.LEARNED else {}
     return run_seeds(setup, seeds, duration, controller=controllers.make(controller, setup, **options),
                      trials_out=out, log=log, progress=log)

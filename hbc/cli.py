@@ -36,7 +36,7 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--condition", default="healthy", help="healthy (default) or injured")
     s.add_argument("--controller", default="hbc", choices=list(CONTROLLERS),
                    help="hbc (default), or a baseline: posture hold, passive, a trained SAC policy")
-    s.add_argument("--policy", help="the trained policy (.zip) of --controller sac")
+    s.add_argument("--policy", help="the trained policy (.zip) of --controller sac or dynsyn")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--duration", type=float, default=5.0, help="simulated seconds")
     s.add_argument("--out", required=True, help="summary Parquet; frames go to <name>.frames.parquet")
@@ -125,10 +125,11 @@ def _simulate(args, values) -> dict:
     for path in (args.out, frames_path(args.out)):
         writable(path)
     condition = condition_by_name(args.condition)
-    if args.controller == "sac" and not args.policy:
-        raise HbcError("--controller sac needs --policy (a policy trained by the workflow's train_sac rule)")
+    if args.controller in controllers.LEARNED and not args.policy:
+        raise HbcError(f"--controller {args.controller} needs --policy (a policy trained by the workflow's "
+                       "train_policy rule)")
     setup = prepare(args.model, condition, values, args.model_path, args.profile)
-    options = {"policy": args.policy} if args.controller == "sac" else {}
+    options = {"policy": args.policy} if args.controller in controllers.LEARNED else {}
     controller = controllers.make(args.controller, setup, **options)
     interrupt, previous = _DeferredInterrupt(), signal.getsignal(signal.SIGINT)
     if previous is signal.default_int_handler:

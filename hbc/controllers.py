@@ -8,6 +8,7 @@ computed the muscle lengths and velocities the controls depend on; `step` writes
 - `posture`: the low-level controller holding the natural posture, no planner.
 - `passive`: no muscle control.
 - `sac`: a trained SAC policy (hbc/rl.py).
+- `dynsyn`: a trained DynSyn policy, SAC on muscle groups (hbc/dynsyn.py).
 """
 
 from __future__ import annotations
@@ -201,17 +202,22 @@ class HBC(MuscleLengthTracking):
                                                       *self.exo_target)[0]
 
 
-def _sac(setup, policy=None, sac_settings=None):
-    from .rl import SacController
+def _learned(name: str):
+    def factory(setup, policy=None, sac_settings=None):
+        from .rl import SacController
 
-    if policy is None:
-        raise ConfigError("controller sac needs a trained policy (--policy, or the workflow's train_sac rule)")
-    return SacController(setup, policy, sac_settings)
+        if policy is None:
+            raise ConfigError(f"controller {name} needs a trained policy (--policy, or the workflow's train_policy rule)")
+        return SacController(setup, policy, sac_settings, dynsyn=name == "dynsyn")
+
+    return factory
 
 
 # name -> factory(setup, **options): the CLI's --controller, the baselines and the study
 # config's baselines.controllers all read this
-CONTROLLERS = {"hbc": HBC, "posture": PostureHold, "passive": Passive, "sac": _sac}
+CONTROLLERS = {"hbc": HBC, "posture": PostureHold, "passive": Passive, "sac": _learned("sac"),
+               "dynsyn": _learned("dynsyn")}
+LEARNED = ("sac", "dynsyn")  # controllers that need a trained policy
 
 
 def check_name(name: str, where: str = "controller") -> str:

@@ -307,15 +307,17 @@ def standing_durations(rows: list[dict], controllers: list[str], limit: float):
     return fig
 
 
-def training_curve(rows: list[dict]):
-    """SAC's episodes: return and length against training steps."""
+def training_curve(curves: dict[str, list[dict]]):
+    """The learned baselines' episodes (agent -> rows): return and length against training steps."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(7, 2.8))
-    steps = [r["timesteps"] for r in rows]
-    a.plot(steps, [r["return"] for r in rows], lw=0.8)
+    for agent, rows in curves.items():
+        steps = [r["timesteps"] for r in rows]
+        a.plot(steps, [r["return"] for r in rows], lw=0.8, label=agent)
+        b.plot(steps, [r["seconds"] for r in rows], lw=0.8, label=agent)
     a.set_xlabel("training steps")
-    a.set_ylabel("episode return (−cost)")
-    b.plot(steps, [r["seconds"] for r in rows], lw=0.8)
+    a.set_ylabel("episode return (bonus − cost)")
     b.set_xlabel("training steps")
     b.set_ylabel("episode length (s)")
+    b.legend(fontsize=7)
     fig.tight_layout()
     return fig

@@ -110,4 +110,12 @@ def sac_memory_mb(model_name: str) -> int:
     return memory_mb(model_name, 0.0) + TORCH_MEM_MB
 
 
+PLAIN_S_PER_SIM_S = 2.0  # one plain simulation, no planner: MyoFullBody 0.85 s per s beside another job
+
+
+def dynsyn_groups_minutes(seconds: float) -> int:
+    """DynSyn's random motion, then its clustering (2 s for MyoFullBody's 416 muscles)."""
+    return STARTUP_MIN + math.ceil(seconds * PLAIN_S_PER_SIM_S * SAFETY / 60)
+
+
 BASELINE_MINUTES = STARTUP_MIN + 5  # the baselines other than HBC fall within seconds and plan nothing

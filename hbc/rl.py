@@ -42,6 +42,12 @@ class SacSettings:
     # was 10.7-12.0 (median), 19.4-22.3 (99th percentile), at most 34.2 (docs/status.md), and a
     # falling body's rises past 50 within 0.3 s
     alive_bonus: float = 30.0
+    # how an action in [−1, 1] becomes a muscle control: `sigmoid`, u = 1 / (1 + exp(−5 (a −
+    # 0.5))), MyoSuite's normalisation that DynSyn's code uses, a ≈ 0 giving 0.08; `linear`, u =
+    # (a + 1) / 2, so an untrained policy (a ≈ 0) drives every muscle at half activation. At the
+    # default study's budget, on 20 seeds, sigmoid made DynSyn stand 0.58 s (median) instead of
+    # 0.11 s and left SAC at 0.06-0.07 s (docs/status.md)
+    action_map: str = "sigmoid"
 
     @classmethod
     def from_spec(cls, spec: dict | None) -> "SacSettings":
@@ -54,12 +60,17 @@ class SacSettings:
         for k, v in spec.items():
             if k not in known:
                 raise ConfigError(f"unknown config key baselines.sac.{k} (known: {', '.join(sorted(known))})")
+            if k == "action_map":
+                if v not in ACTION_MAPS:
+                    raise ConfigError(f"bad config value baselines.sac.action_map={v!r}: expected one of "
+                                      f"{', '.join(ACTION_MAPS)}")
+                continue
             zero_ok = k in ("seed", "alive_bonus")  # a bonus of 0: the reward −cost alone
             if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 or (v == 0 and not zero_ok):
                 raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected a "
                                   f"{'non-negative' if zero_ok else 'positive'} number")
         ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed"}
-        return cls(**{k: int(v) if k in ints else float(v) for k, v in spec.items()})
+        return cls(**{k: v if k == "action_map" else int(v) if k in ints else float(v) for k, v in spec.items()})
 
 
 def observation(model, data, profile) -> np.ndarray:
@@ -104,7 +115,7 @@ class BalanceEnv(gym.Env):
 
     def step(self, action):
         m, d = self.model, self.data
-        d.ctrl[self.muscles] = controls_of(action)
+        d.ctrl[self.muscles] = controls_of(action, self.settings.action_map)
         for _ in range(self.substeps):
             mujoco.mj_step(m, d)
         if not np.isfinite(d.qpos).all():
@@ -118,13 +129,21 @@ class BalanceEnv(gym.Env):
         return obs, reward, terminated, truncated, {}
 
 
-def controls_of(action) -> np.ndarray:
-    """SAC's actions in [−1, 1] as muscle controls in [0, 1]."""
-    return np.clip(0.5 * (np.asarray(action, float) + 1.0), 0.0, 1.0)
+ACTION_MAPS = ("linear", "sigmoid")
 
 
-def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, log=sys.stderr) -> dict:
-    """Train within the budget; write the policy (.zip) and the training curve (one row per episode)."""
+def controls_of(action, action_map: str = "sigmoid") -> np.ndarray:
+    """A policy's actions in [−1, 1] as muscle controls in [0, 1] (SacSettings.action_map)."""
+    a = np.asarray(action, float)
+    if action_map == "sigmoid":
+        return 1.0 / (1.0 + np.exp(-5.0 * (a - 0.5)))
+    return np.clip(0.5 * (a + 1.0), 0.0, 1.0)
+
+
+def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, log=sys.stderr,
+              groups: list[list[int]] | None = None, dynsyn=None) -> dict:
+    """Train within the budget; write the policy (.zip) and the training curve (one row per
+    episode). With muscle groups: DynSyn (hbc/dynsyn.py) with dynsyn's DynSynSettings."""
     import polars as pl
     import torch
     from stable_baselines3 import SAC
@@ -134,6 +153,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
 
     torch.set_num_threads(1)
     env = BalanceEnv(setup, settings)
+    agent_name = "sac" if groups is None else "dynsyn"
     episodes, start = [], time.perf_counter()
 
     class Curve(BaseCallback):
@@ -152,14 +172,23 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
             if time.perf_counter() - self.last > 10:
                 self.last = time.perf_counter()
                 wall = self.last - start
-                log.write(f"sac {self.num_timesteps}/{settings.timesteps} steps, {len(episodes)} episodes, "
+                log.write(f"{agent_name} {self.num_timesteps}/{settings.timesteps} steps, {len(episodes)} episodes, "
                           f"wall {wall:.0f} s, ETA {wall / max(1, self.num_timesteps) * (settings.timesteps - self.num_timesteps):.0f} s\n")
                 log.flush()
             return True
 
-    agent = SAC("MlpPolicy", env, learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
-                learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
-                device="cpu", verbose=0)
+    common = dict(learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
+                  learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
+                  device="cpu", verbose=0)
+    if groups is None:
+        agent = SAC("MlpPolicy", env, **common)
+    else:
+        from .dynsyn import DynSynSettings
+        from .dynsyn_policy import DynSynPolicy, DynSynSAC
+
+        dynsyn = dynsyn or DynSynSettings()
+        agent = DynSynSAC(DynSynPolicy, env, weight_amp=dynsyn.weight_amp, weight_start=dynsyn.weight_start,
+                          policy_kwargs={"groups": groups, "weight_log_std": dynsyn.weight_log_std}, **common)
     agent.learn(total_timesteps=settings.timesteps, callback=Curve())
     atomic_write(policy_out, lambda tmp: agent.save(Path(tmp).with_suffix(".zip")) or
                  Path(tmp).with_suffix(".zip").replace(tmp))
@@ -170,16 +199,20 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
 
 
 class SacController(Controller):
-    """A trained policy as a trial's controller: it decides every action_period seconds and
-    holds its muscle controls in between."""
+    """A trained policy (SAC's, or DynSyn's with dynsyn true) as a trial's controller: it
+    decides every action_period seconds and holds its muscle controls in between."""
 
-    def __init__(self, setup: TrialSetup, path, settings: SacSettings | None = None):
-        from stable_baselines3 import SAC
+    def __init__(self, setup: TrialSetup, path, settings: SacSettings | None = None, dynsyn: bool = False):
+        if dynsyn:
+            from .dynsyn_policy import DynSynSAC as agent_class
+        else:
+            from stable_baselines3 import SAC as agent_class
 
-        self.agent = SAC.load(path, device="cpu")
+        self.agent = agent_class.load(path, device="cpu")
         self.model, self.profile = setup.model, setup.profile
         self.muscles = muscle_actuators(setup.model)
         self.period = (settings or SacSettings()).action_period
+        self.action_map = (settings or SacSettings()).action_map
 
     def reset(self, data, rng):
         self.next_time = -np.inf
@@ -188,6 +221,6 @@ class SacController(Controller):
     def step(self, data):
         if data.time >= self.next_time - 1e-9:
             action, _ = self.agent.predict(observation(self.model, data, self.profile), deterministic=True)
-            self.u = controls_of(action)
+            self.u = controls_of(action, self.action_map)
             self.next_time = data.time + self.period
         data.ctrl[self.muscles] = self.u

@@ -15,6 +15,8 @@ from .config import HbcConfig, effective_config, merged
 from .database import REBUILD
 from .records import check_footers
 from .push_curve import curve_levels, with_push_curve
+from .controllers import LEARNED
+from .dynsyn import DynSynSettings
 from .rl import SacSettings
 from .study import check_study, quiet_conditions, reference_condition, shard_plan, trial_seed
 
@@ -39,6 +41,7 @@ class StudyPlan:
         self.exo = config.get("exoskeleton")  # the hip exoskeleton, its tuning and push test
         self.baselines = config.get("baselines") or {}
         self.sac = SacSettings.from_spec(self.baselines.get("sac"))
+        DynSynSettings.from_spec(self.baselines.get("dynsyn"))  # checked before any job
         self.baseline_seeds = [trial_seed(config["base_seed"], "baseline", i)
                                for i in range(self.baselines.get("trials", 0))]
         # quiet conditions with weakened muscles, compared with the reference in the claims
@@ -119,7 +122,21 @@ class StudyPlan:
 
     # --- baselines and claims ------------------------------------------------------------
     def baseline_policy_input(self, wildcards) -> dict:
-        return {"policy": "results/baselines/sac_policy.zip"} if wildcards.controller == "sac" else {}
+        learned = wildcards.controller in LEARNED
+        return {"policy": f"results/baselines/{wildcards.controller}_policy.zip"} if learned else {}
+
+    def training_input(self, wildcards) -> dict:
+        return {"groups": "results/baselines/dynsyn_groups.json"} if wildcards.agent == "dynsyn" else {}
+
+    def training_params(self, wildcards) -> str:
+        """DynSyn's settings for its training (SAC's job does not depend on them)."""
+        return self.dynsyn_params() if wildcards.agent == "dynsyn" else ""
+
+    def dynsyn_params(self) -> str:
+        return _json(self.baselines.get("dynsyn", {}))
+
+    def training_curves(self) -> dict:
+        return {a: f"results/baselines/{a}_training.csv" for a in LEARNED if a in self.baselines.get("controllers", [])}
 
     def baseline_files(self) -> list[str]:
         return [f"results/baselines/{c}.parquet" for c in self.baselines.get("controllers", [])]
@@ -201,6 +218,9 @@ class StudyPlan:
     def sac_runtime(self, wildcards, attempt) -> int:
         return attempt * resources.sac_runtime_minutes(self.sac.timesteps)
 
+    def dynsyn_groups_runtime(self, wildcards, attempt) -> int:
+        return attempt * resources.dynsyn_groups_minutes(DynSynSettings.from_spec(self.baselines.get("dynsyn")).seconds)
+
     def sac_mem_mb(self, wildcards, attempt) -> int:
         return attempt * resources.sac_memory_mb(self.model_name)
 
@@ -212,5 +232,5 @@ class StudyPlan:
 
     def baseline_mem_mb(self, wildcards, attempt) -> int:
         mb = resources.memory_mb(self.model_name, self.baselines["duration"])
-        return attempt * (mb + (resources.TORCH_MEM_MB if wildcards.controller == "sac" else 0))
+        return attempt * (mb + (resources.TORCH_MEM_MB if wildcards.controller in LEARNED else 0))
 

@@ -1,9 +1,11 @@
+import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
 from hbc.baselines import evaluate
+from hbc.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
 from hbc.errors import ConfigError
-from hbc.rl import BalanceEnv, SacSettings, train_sac
+from hbc.rl import BalanceEnv, SacSettings, controls_of, train_sac
 from hbc.trial_setup import prepare
 
 
@@ -51,5 +53,85 @@ def test_bad_sac_settings():
     with pytest.raises(ConfigError, match="baselines.sac.alive_bonus=-1.*non-negative"):
         SacSettings.from_spec({"alive_bonus": -1})
     assert SacSettings.from_spec({"alive_bonus": 0}).alive_bonus == 0.0
+    with pytest.raises(ConfigError, match="baselines.sac.action_map='tanh': expected one of linear, sigmoid"):
+        SacSettings.from_spec({"action_map": "tanh"})
+
+
+def test_the_action_maps():
+    # linear: an untrained policy's a ≈ 0 is half activation; sigmoid (MyoSuite's): nearly off
+    np.testing.assert_allclose(controls_of([-1.0, 0.0, 1.0], "linear"), [0.0, 0.5, 1.0])
+    u = controls_of([-1.0, 0.0, 0.5, 1.0])
+    np.testing.assert_allclose(u[2], 0.5)
+    assert u[0] < 1e-3 and 0.07 < u[1] < 0.08 and 0.92 < u[3] < 0.93 and np.all(np.diff(u) > 0)
     with pytest.raises(ConfigError, match="unknown baseline controller 'ppo'"):
         evaluate("ppo", "myofullbody", None, [1], 0.1, None, "x.parquet")
+
+
+def test_dynsyn_groups_a_legs_quadriceps_and_keeps_the_sides_apart(tmp_path):
+    setup = prepare("myofullbody")
+    record = build_groups(setup, DynSynSettings(seconds=2.0), tmp_path / "groups.json")
+    groups = read_groups(tmp_path / "groups.json", 416)
+    assert len(groups) == 119 and sorted(i for g in groups for i in g) == list(range(416))
+    by_name = {name: tuple(names) for names in record["names"] for name in names}
+    # the vasti span the knee alone, so their lengths move together; left and right knees
+    # are moved independently
+    assert {"vasint_r", "vaslat_r", "vasmed_r"} <= set(by_name["vasmed_r"])
+    assert by_name["vasmed_r"] != by_name["vasmed_l"] and "soleus_r" not in by_name["vasmed_r"]
+    assert setup.model.opt.disableflags == prepare("myofullbody").model.opt.disableflags  # contacts back on
+
+
+def test_dynsyn_similarity_is_the_mean_windowed_cosine_of_normalised_lengths():
+    t = np.linspace(0, 1, 200)[:, None]
+    lengths = np.hstack([t, 2 * t + 1, 1 - t, np.ones_like(t)])  # same, same scaled, opposite, constant
+    s = length_similarity(lengths)
+    assert s[0, 1] == pytest.approx(1.0) and s[0, 2] < 0.8 and s[0, 3] == 0.0
+    groups, _ = muscle_groups(s, 3)
+    assert groups == [[0, 1], [2], [3]]
+
+
+def test_dynsyn_actor_gives_a_group_one_control_until_its_weights_act():
+    import torch as th
+
+    from hbc.dynsyn_policy import DynSynPolicy, DynSynSAC
+
+    env = BalanceEnv(prepare("myofullbody"), SacSettings(episode_seconds=0.05))
+    groups = [list(range(0, 200)), list(range(200, 416))]
+    agent = DynSynSAC(DynSynPolicy, env, policy_kwargs={"groups": groups}, learning_starts=10, device="cpu")
+    obs = th.as_tensor(env.reset(seed=1)[0])[None]
+    u = agent.actor(obs).detach().numpy()[0]
+    assert np.ptp(u[:200]) == 0 and np.ptp(u[200:]) == 0 and u[0] != u[200]
+    agent.actor.weight_amp.fill_(0.1)
+    u = agent.actor(obs, deterministic=True).detach().numpy()[0]
+    assert u[1] != u[0] and np.abs(u[:200] / u[0] - 1).max() <= 0.1 + 1e-6
+    _, log_prob = agent.actor.action_log_prob(obs)
+    assert log_prob.shape == (1,)  # over the two group controls
+
+
+def test_a_tiny_dynsyn_run_trains_its_weights_in_and_evaluates(tmp_path):
+    setup = prepare("myofullbody")
+    build_groups(setup, DynSynSettings(seconds=0.5), tmp_path / "groups.json")
+    settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
+    train_sac(setup, settings, tmp_path / "dynsyn.zip", tmp_path / "curve.csv",
+              groups=read_groups(tmp_path / "groups.json", 416), dynsyn=DynSynSettings(weight_start=0.5))
+    from hbc.dynsyn_policy import DynSynSAC
+
+    agent = DynSynSAC.load(tmp_path / "dynsyn.zip", device="cpu")
+    assert float(agent.actor.weight_amp) == pytest.approx(0.1)  # grown to its top by the budget's end
+    rows = evaluate("dynsyn", "myofullbody", None, [3], 0.1, None, tmp_path / "dynsyn.parquet",
+                    policy=tmp_path / "dynsyn.zip", sac_settings=settings)
+    assert rows[0]["condition"] == "dynsyn" and 0 < rows[0]["standing_time"] <= 0.1
+
+
+@pytest.mark.parametrize("spec, message", [
+    ({"clusters": 3}, "unknown config key baselines.dynsyn.clusters"),
+    ({"groups": 2.5}, "baselines.dynsyn.groups=2.5: expected a whole number"),
+    ({"weight_start": 1}, "baselines.dynsyn.weight_start=1: expected a share in"),
+    ({"seconds": 0}, "baselines.dynsyn.seconds=0: expected a positive number"),
+])
+def test_bad_dynsyn_settings(spec, message):
+    with pytest.raises(ConfigError, match=message):
+        DynSynSettings.from_spec(spec)
+    with pytest.raises(ConfigError, match="groups=500: the model has 416 muscles"):
+        DynSynSettings(groups=500).group_count(416)
+    with pytest.raises(ConfigError, match="controller dynsyn needs a trained policy"):
+        evaluate("dynsyn", "myofullbody", None, [1], 0.1, None, "x.parquet")

@@ -61,7 +61,9 @@ def test_tiny_study_writes_every_output(study):
             f = study / "results/figures" / f"{fig}.{ext}"
             assert f.stat().st_size > 5000, f
     durations = (study / "results/tables/standing_duration.csv").read_text().splitlines()
-    assert [line.split(",")[0] for line in durations[1:]] == ["hbc", "posture", "passive", "sac"]
+    assert [line.split(",")[0] for line in durations[1:]] == ["hbc", "posture", "passive", "sac", "dynsyn"]
+    groups = json.loads((study / "results/baselines/dynsyn_groups.json").read_text())
+    assert len(groups["groups"]) == 119 and groups["muscles"] == 416
     for table in ("events.parquet", "events.csv", "fall_summary.csv", "balance_region.csv"):
         assert (study / "results/tables" / table).stat().st_size > 0
     con = duckdb.connect()

@@ -1,24 +1,51 @@
-rule train_sac:
+rule dynsyn_groups:
     output:
-        policy="results/baselines/sac_policy.zip",
-        curve="results/baselines/sac_training.csv",
+        "results/baselines/dynsyn_groups.json",
     log:
-        "results/logs/train_sac.log",
+        "results/logs/dynsyn_groups.log",
     benchmark:
-        "results/benchmarks/train_sac.tsv"
+        "results/benchmarks/dynsyn_groups.tsv"
+    conda:
+        "../../envs/hbc.yaml"
+    resources:
+        mem_mb=PLAN.sac_mem_mb,
+        runtime=PLAN.dynsyn_groups_runtime,
+    params:
+        code=hbc_code("dynsyn_groups.py"),
+        model=config["model"],
+        model_path=config.get("model_path"),
+        dynsyn=PLAN.dynsyn_params(),
+        settings=PLAN.settings(),
+    script:
+        "../scripts/dynsyn_groups.py"
+
+
+rule train_policy:
+    input:
+        unpack(PLAN.training_input),
+    output:
+        policy="results/baselines/{agent}_policy.zip",
+        curve="results/baselines/{agent}_training.csv",
+    log:
+        "results/logs/train_{agent}.log",
+    benchmark:
+        "results/benchmarks/train_{agent}.tsv"
+    wildcard_constraints:
+        agent="sac|dynsyn",
     conda:
         "../../envs/hbc.yaml"
     resources:
         mem_mb=PLAN.sac_mem_mb,
         runtime=PLAN.sac_runtime,
     params:
-        code=hbc_code("train_sac.py"),
+        code=hbc_code("train_policy.py"),
         model=config["model"],
         model_path=config.get("model_path"),
         sac=PLAN.sac_params(),
+        dynsyn=PLAN.training_params,
         settings=PLAN.settings(),
     script:
-        "../scripts/train_sac.py"
+        "../scripts/train_policy.py"
 
 
 rule evaluate_baseline:
@@ -77,7 +104,7 @@ rule standing_duration:
 
 rule sac_training:
     input:
-        curve=rules.train_sac.output.curve,
+        **PLAN.training_curves(),
     output:
         png=report(
             "results/figures/sac_training.png",

@@ -38,11 +38,7 @@ def push_curve_outputs():
 def baseline_outputs():
     if not BASELINES:
         return []
-    sac = (
-        ["results/figures/sac_training.png"]
-        if "sac" in BASELINES["controllers"]
-        else []
-    )
+    sac = ["results/figures/sac_training.png"] if PLAN.training_curves() else []
     return [rules.standing_duration.output, *sac]
 
 

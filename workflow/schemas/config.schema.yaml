@@ -121,7 +121,10 @@ properties:
       duration: {type: number, exclusiveMinimum: 0}
       sac:
         type: object
-        description: SAC's training budget and settings (hbc/rl.py SacSettings)
+        description: SAC's training budget and settings (hbc/rl.py SacSettings); DynSyn trains on the same
+      dynsyn:
+        type: object
+        description: DynSyn's muscle groups and weights (hbc/dynsyn.py DynSynSettings)
   exoskeleton:
     type: object
     additionalProperties: false

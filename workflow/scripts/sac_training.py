@@ -1,4 +1,4 @@
-"""SAC's training curve (rule sac_training)."""
+"""The learned baselines' training curves, SAC's and DynSyn's (rule sac_training)."""
 
 import polars as pl
 
@@ -8,4 +8,4 @@ from hbc.workflow_script import job_of
 snakemake = job_of(globals())
 
 i, o = snakemake.input, snakemake.output
-figures.save(figures.training_curve(pl.read_csv(i.curve).to_dicts()), o.png, o.pdf)
+figures.save(figures.training_curve({agent: pl.read_csv(path).to_dicts() for agent, path in i.items()}), o.png, o.pdf)

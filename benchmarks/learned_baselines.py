@@ -1,0 +1,83 @@
+"""SAC against DynSyn at one training budget: the same environment, reward, training seed and
+budget, evaluated on the same seeded start states (standing time to a limit).
+
+python benchmarks/learned_baselines.py --timesteps 4000 --trials 4 --duration 10 --out learned.csv
+
+Trains each agent in its own process (--jobs 2 runs them side by side), then evaluates each
+policy on the baseline seeds of the default study (hbc.study.trial_seed(base_seed,
+"baseline", i)). One row per agent and seed; the training curves are written beside --out.
+"""
+
+import argparse
+import csv
+import json
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+
+def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir):
+    from hbc.baselines import evaluate
+    from hbc.dynsyn import DynSynSettings, build_groups, read_groups
+    from hbc.mj import muscle_actuators
+    from hbc.rl import SacSettings, train_sac
+    from hbc.trial_setup import prepare
+
+    setup = prepare(model, model_path=model_path)
+    sac = SacSettings.from_spec(sac_spec)
+    options, group_s = {}, 0.0
+    if agent == "dynsyn":
+        dynsyn = DynSynSettings.from_spec(dynsyn_spec)
+        t = time.perf_counter()
+        groups = out_dir / "dynsyn_groups.json"
+        build_groups(setup, dynsyn, groups)
+        group_s = time.perf_counter() - t
+        options = {"groups": read_groups(groups, len(muscle_actuators(setup.model))), "dynsyn": dynsyn}
+    policy, curve = out_dir / f"{agent}_policy.zip", out_dir / f"{agent}_training.csv"
+    with open(out_dir / f"{agent}_training.log", "w") as log:
+        done = train_sac(setup, sac, policy, curve, log=log, **options)
+    rows = evaluate(agent, model, model_path, seeds, duration, None, out_dir / f"{agent}.parquet", policy=policy,
+                    sac_settings=sac)
+    return [{"agent": agent, "action_map": sac.action_map, "seed": r["seed"], "outcome": r["outcome"], "standing_time": r["standing_time"],
+             "timesteps": sac.timesteps, "episodes": done["episodes"], "train_wall_s": round(done["wall_s"], 1),
+             "groups_wall_s": round(group_s, 1)} for r in rows]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--model", default="myofullbody")
+    ap.add_argument("--model-path")
+    ap.add_argument("--timesteps", type=int, default=4000)
+    ap.add_argument("--learning-starts", type=int, default=1000)
+    ap.add_argument("--episode-seconds", type=float, default=5.0)
+    ap.add_argument("--action-map", default="linear", help="baselines.sac.action_map: linear or sigmoid")
+    ap.add_argument("--dynsyn", default="{}", help="baselines.dynsyn settings as JSON")
+    ap.add_argument("--trials", type=int, default=4)
+    ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--base-seed", type=int, default=2026)
+    ap.add_argument("--agents", nargs="+", default=["sac", "dynsyn"])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    from hbc.study import trial_seed
+
+    seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
+    sac = {"timesteps": a.timesteps, "learning_starts": a.learning_starts, "episode_seconds": a.episode_seconds,
+           "action_map": a.action_map}
+    out_dir = Path(a.out).with_suffix("")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with ProcessPoolExecutor(a.jobs) as pool:
+        futures = [pool.submit(train_and_evaluate, agent, a.model, a.model_path, sac, json.loads(a.dynsyn), seeds,
+                               a.duration, out_dir) for agent in a.agents]
+        rows = [r for f in futures for r in f.result()]
+    with open(a.out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    for r in rows:
+        print(r, file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
