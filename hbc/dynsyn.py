@@ -21,10 +21,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+
 from .errors import ConfigError
 from .mj import muscle_actuators
 from .trial import seeded_start
@@ -53,7 +55,7 @@ class DynSynSettings:
         for k, v in spec.items():
             if k not in known:
                 raise ConfigError(f"unknown config key baselines.dynsyn.{k} (known: {', '.join(sorted(known))})")
-            number = not isinstance(v, bool) and isinstance(v, (int, float))
+            number = not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
             if k in ints:
                 ok, want = number and v >= 0 and v == int(v), "a whole number >= 0"
             elif k == "weight_start":
@@ -61,7 +63,7 @@ class DynSynSettings:
             elif k == "weight_amp":
                 ok, want = number and v >= 0, "a non-negative number"
             elif k == "weight_log_std":
-                ok, want = number and np.isfinite(v), "a number"
+                ok, want = number, "a finite number"
             else:
                 ok, want = number and v > 0, "a positive number"
             if not ok:

@@ -127,6 +127,7 @@ def test_a_tiny_dynsyn_run_trains_its_weights_in_and_evaluates(tmp_path):
     ({"groups": 2.5}, "baselines.dynsyn.groups=2.5: expected a whole number"),
     ({"weight_start": 1}, "baselines.dynsyn.weight_start=1: expected a share in"),
     ({"seconds": 0}, "baselines.dynsyn.seconds=0: expected a positive number"),
+    ({"seconds": float("inf")}, "baselines.dynsyn.seconds=inf: expected a positive number"),
 ])
 def test_bad_dynsyn_settings(spec, message):
     with pytest.raises(ConfigError, match=message):

@@ -35,9 +35,10 @@ def test_tiny_study_on_slurm_equals_the_local_run(slurm, study, tmp_path):
     log = r.stdout + r.stderr
     assert r.returncode == 0, log[-4000:]
     # every job went through SLURM: 5 shards (each with its muscle_means table, the group
-    # shard), the tuning, SAC's training, 4 baseline evaluations and one job for the analysis group
+    # shard), the tuning, DynSyn's groups, SAC's and DynSyn's training, 5 baseline evaluations
+    # and one job for the analysis group
     submitted = re.findall(r"has been submitted with SLURM jobid (\d+)", log)
-    assert len(submitted) == 12, log[-4000:]
+    assert len(submitted) == 15, log[-4000:]
     assert len(re.findall(r"Group job analysis", log)) == 1
     assert len(re.findall(r"Group job shard", log)) == 5
     jobs = subprocess.run(["squeue", "-h", "--states=all", "-o", "%i %T"], capture_output=True, text=True).stdout
