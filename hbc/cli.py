@@ -35,7 +35,7 @@ def parser() -> argparse.ArgumentParser:
     _common(s)
     s.add_argument("--condition", default="healthy", help="healthy (default) or injured")
     s.add_argument("--controller", default="hbc", choices=list(CONTROLLERS),
-                   help="hbc (default), or a baseline: posture hold, passive, a trained SAC policy")
+                   help="hbc (default), or a baseline: posture hold, passive, a trained SAC or DynSyn policy")
     s.add_argument("--policy", help="the trained policy (.zip) of --controller sac or dynsyn")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--duration", type=float, default=5.0, help="simulated seconds")
