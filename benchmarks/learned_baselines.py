@@ -20,7 +20,6 @@ from pathlib import Path
 def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir):
     from hbc.baselines import evaluate
     from hbc.dynsyn import DynSynSettings, build_groups, read_groups
-    from hbc.mj import muscle_actuators
     from hbc.rl import SacSettings, train_sac
     from hbc.trial_setup import prepare
 
@@ -33,7 +32,7 @@ def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, d
         groups = out_dir / "dynsyn_groups.json"
         build_groups(setup, dynsyn, groups)
         group_s = time.perf_counter() - t
-        options = {"groups": read_groups(groups, len(muscle_actuators(setup.model))), "dynsyn": dynsyn}
+        options = {"groups": read_groups(groups, setup.model), "dynsyn": dynsyn}
     policy, curve = out_dir / f"{agent}_policy.zip", out_dir / f"{agent}_training.csv"
     with open(out_dir / f"{agent}_training.log", "w") as log:
         done = train_sac(setup, sac, policy, curve, log=log, **options)

@@ -215,9 +215,8 @@ def _learned(name: str):
 
 # name -> factory(setup, **options): the CLI's --controller, the baselines and the study
 # config's baselines.controllers all read this
-CONTROLLERS = {"hbc": HBC, "posture": PostureHold, "passive": Passive, "sac": _learned("sac"),
-               "dynsyn": _learned("dynsyn")}
 LEARNED = ("sac", "dynsyn")  # controllers that need a trained policy
+CONTROLLERS = {"hbc": HBC, "posture": PostureHold, "passive": Passive, **{n: _learned(n) for n in LEARNED}}
 
 
 def check_name(name: str, where: str = "controller") -> str:

@@ -23,12 +23,14 @@ import dataclasses
 import json
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from .errors import ConfigError
-from .mj import muscle_actuators
+from .mj import joint_widths, muscle_actuators
+from .profile import root_joints
 from .trial import seeded_start
 
 SIMILARITY_WINDOW = 100  # frames per window of the cosine similarity (DynSyn's)
@@ -77,18 +79,11 @@ class DynSynSettings:
         return n
 
 
-def root_joints(model: mujoco.MjModel) -> np.ndarray:
-    """The joints of the root body (the body of the first joint): a free joint, or its slides
-    and hinges."""
-    return np.flatnonzero(model.jnt_bodyid == model.jnt_bodyid[0])
-
-
 def joint_addresses(model: mujoco.MjModel, joints) -> tuple[np.ndarray, np.ndarray]:
     """(qpos addresses, dof addresses) of joints."""
-    nq = {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}
-    nv = {mujoco.mjtJoint.mjJNT_FREE: 6, mujoco.mjtJoint.mjJNT_BALL: 3}
-    qpos = [a for j in joints for a in range(model.jnt_qposadr[j], model.jnt_qposadr[j] + nq.get(model.jnt_type[j], 1))]
-    dofs = [a for j in joints for a in range(model.jnt_dofadr[j], model.jnt_dofadr[j] + nv.get(model.jnt_type[j], 1))]
+    widths = [joint_widths(model.jnt_type[j]) for j in joints]
+    qpos = [model.jnt_qposadr[j] + k for j, (nq, _) in zip(joints, widths) for k in range(nq)]
+    dofs = [model.jnt_dofadr[j] + k for j, (_, nv) in zip(joints, widths) for k in range(nv)]
     return np.array(qpos, int), np.array(dofs, int)
 
 
@@ -162,12 +157,14 @@ def build_groups(setup, settings: DynSynSettings, out, log=None) -> dict:
     names = [model.actuator(int(a)).name for a in muscles]
     record = {"groups": groups, "names": [[names[i] for i in g] for g in groups], "muscles": len(muscles),
               "frames": len(lengths), "loss": loss, "settings": dataclasses.asdict(settings)}
-    atomic_write(out, lambda tmp: open(tmp, "w").write(json.dumps(record, indent=1)))
+    atomic_write(out, lambda tmp: Path(tmp).write_text(json.dumps(record, indent=1)))
     return record
 
 
-def read_groups(path, muscles: int) -> list[list[int]]:
-    groups = json.loads(open(path).read())["groups"]
+def read_groups(path, model: mujoco.MjModel) -> list[list[int]]:
+    """The groups of a file build_groups wrote, checked against model's muscles."""
+    muscles = len(muscle_actuators(model))
+    groups = json.loads(Path(path).read_text())["groups"]
     if sorted(i for g in groups for i in g) != list(range(muscles)):
         raise ConfigError(f"{path}: its groups do not cover the model's {muscles} muscles once each")
     return groups

@@ -32,6 +32,11 @@ def posed(model: mujoco.MjModel, qpos: np.ndarray, com: bool = False) -> mujoco.
     return d
 
 
+def joint_widths(joint_type) -> tuple[int, int]:
+    """(qpos, dof) entries of a joint of this type: free 7 and 6, ball 4 and 3, else 1 and 1."""
+    return {int(mujoco.mjtJoint.mjJNT_FREE): (7, 6), int(mujoco.mjtJoint.mjJNT_BALL): (4, 3)}.get(int(joint_type), (1, 1))
+
+
 def muscle_actuators(model: mujoco.MjModel) -> np.ndarray:
     """Actuator ids of the muscles (muscle gain and muscle activation dynamics)."""
     return np.flatnonzero((model.actuator_gaintype == mujoco.mjtGain.mjGAIN_MUSCLE)

@@ -208,11 +208,11 @@ class SacController(Controller):
         else:
             from stable_baselines3 import SAC as agent_class
 
+        settings = settings or SacSettings()
         self.agent = agent_class.load(path, device="cpu")
         self.model, self.profile = setup.model, setup.profile
         self.muscles = muscle_actuators(setup.model)
-        self.period = (settings or SacSettings()).action_period
-        self.action_map = (settings or SacSettings()).action_map
+        self.period, self.action_map = settings.action_period, settings.action_map
 
     def reset(self, data, rng):
         self.next_time = -np.inf

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from .mj import muscle_actuators, posed
+from .mj import joint_widths, muscle_actuators, posed
 from .model import model_spec, profile_source
 from .muscle import MuscleParams
 from .profile import Profile, load_profile_file, resolve
@@ -155,11 +155,10 @@ def _compile_welded(model: mujoco.MjModel, profile: Profile, exo, source: tuple)
     m = spec.compile()
 
     actuators = np.array([model.actuator(m.actuator(i).name).id for i in range(m.nu)])
-    widths = {int(mujoco.mjtJoint.mjJNT_FREE): (7, 6), int(mujoco.mjtJoint.mjJNT_BALL): (4, 3)}
     qpos, dofs = np.empty(m.nq, int), np.empty(m.nv, int)
     for j in range(m.njnt):
         tj = model.joint(m.joint(j).name).id
-        nq, nv = widths.get(int(m.jnt_type[j]), (1, 1))
+        nq, nv = joint_widths(m.jnt_type[j])
         qpos[m.jnt_qposadr[j]: m.jnt_qposadr[j] + nq] = np.arange(nq) + model.jnt_qposadr[tj]
         dofs[m.jnt_dofadr[j]: m.jnt_dofadr[j] + nv] = np.arange(nv) + model.jnt_dofadr[tj]
     acts = np.array([model.actuator_actadr[t] for i, t in enumerate(actuators) if m.actuator_actadr[i] >= 0], int)

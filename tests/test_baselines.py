@@ -70,7 +70,7 @@ def test_the_action_maps():
 def test_dynsyn_groups_a_legs_quadriceps_and_keeps_the_sides_apart(tmp_path):
     setup = prepare("myofullbody")
     record = build_groups(setup, DynSynSettings(seconds=2.0), tmp_path / "groups.json")
-    groups = read_groups(tmp_path / "groups.json", 416)
+    groups = read_groups(tmp_path / "groups.json", setup.model)
     assert len(groups) == 119 and sorted(i for g in groups for i in g) == list(range(416))
     by_name = {name: tuple(names) for names in record["names"] for name in names}
     # the vasti span the knee alone, so their lengths move together; left and right knees
@@ -112,7 +112,7 @@ def test_a_tiny_dynsyn_run_trains_its_weights_in_and_evaluates(tmp_path):
     build_groups(setup, DynSynSettings(seconds=0.5), tmp_path / "groups.json")
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
     train_sac(setup, settings, tmp_path / "dynsyn.zip", tmp_path / "curve.csv",
-              groups=read_groups(tmp_path / "groups.json", 416), dynsyn=DynSynSettings(weight_start=0.5))
+              groups=read_groups(tmp_path / "groups.json", setup.model), dynsyn=DynSynSettings(weight_start=0.5))
     from hbc.dynsyn_policy import DynSynSAC
 
     agent = DynSynSAC.load(tmp_path / "dynsyn.zip", device="cpu")

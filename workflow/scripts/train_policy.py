@@ -4,7 +4,6 @@ import json
 import sys
 
 from hbc.dynsyn import DynSynSettings, read_groups
-from hbc.mj import muscle_actuators
 from hbc.rl import SacSettings, train_sac
 from hbc.trial_setup import prepare
 from hbc.workflow_script import job_of
@@ -13,7 +12,7 @@ snakemake = job_of(globals())
 p, i, o = snakemake.params, snakemake.input, snakemake.output
 setup = prepare(p.model, values=json.loads(p.settings), model_path=p.model_path)
 dynsyn = snakemake.wildcards.agent == "dynsyn"
-options = {"groups": read_groups(i.groups, len(muscle_actuators(setup.model))),
+options = {"groups": read_groups(i.groups, setup.model),
            "dynsyn": DynSynSettings.from_spec(json.loads(p.dynsyn))} if dynsyn else {}
 done = train_sac(setup, SacSettings.from_spec(json.loads(p.sac)), o.policy, o.curve, log=sys.stderr, **options)
 print(f"trained: {done}", file=sys.stderr)
