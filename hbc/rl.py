@@ -46,7 +46,8 @@ class SacSettings:
     # 0.5))), MyoSuite's normalisation that DynSyn's code uses, a ≈ 0 giving 0.08; `linear`, u =
     # (a + 1) / 2, so an untrained policy (a ≈ 0) drives every muscle at half activation. At the
     # default study's budget, on 20 seeds, sigmoid made DynSyn stand 0.58 s (median) instead of
-    # 0.11 s and left SAC at 0.06-0.07 s (docs/status.md)
+    # 0.11 s (groups built before the root-hold fix; 0.23 s after it) and left SAC at 0.06-0.07 s
+    # (docs/status.md)
     action_map: str = "sigmoid"
 
     @classmethod
