@@ -191,6 +191,9 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
         agent = DynSynSAC(DynSynPolicy, env, weight_amp=dynsyn.weight_amp, weight_start=dynsyn.weight_start,
                           policy_kwargs={"groups": groups, "weight_log_std": dynsyn.weight_log_std}, **common)
     agent.learn(total_timesteps=settings.timesteps, callback=Curve())
+    # saved with the policy (stable-baselines3 keeps an agent's plain attributes), so that an
+    # evaluation decodes its actions the way they were learned
+    agent.hbc_action_map, agent.hbc_action_period = settings.action_map, settings.action_period
     atomic_write(policy_out, lambda tmp: agent.save(Path(tmp).with_suffix(".zip")) or
                  Path(tmp).with_suffix(".zip").replace(tmp))
     curve = pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64, "return": pl.Float64,
@@ -201,7 +204,9 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
 
 class SacController(Controller):
     """A trained policy (SAC's, or DynSyn's with dynsyn true) as a trial's controller: it
-    decides every action_period seconds and holds its muscle controls in between."""
+    decides every action_period seconds and holds its muscle controls in between. The action
+    map and period are the policy's own, as it was trained; settings give them only for a
+    policy file that does not record them."""
 
     def __init__(self, setup: TrialSetup, path, settings: SacSettings | None = None, dynsyn: bool = False):
         if dynsyn:
@@ -213,7 +218,8 @@ class SacController(Controller):
         self.agent = agent_class.load(path, device="cpu")
         self.model, self.profile = setup.model, setup.profile
         self.muscles = muscle_actuators(setup.model)
-        self.period, self.action_map = settings.action_period, settings.action_map
+        self.period = float(getattr(self.agent, "hbc_action_period", settings.action_period))
+        self.action_map = getattr(self.agent, "hbc_action_map", settings.action_map)
 
     def reset(self, data, rng):
         self.next_time = -np.inf

@@ -30,6 +30,17 @@ def test_a_tiny_sac_run_trains_and_evaluates(tmp_path):
     assert rows[0]["condition"] == "sac" and 0 < rows[0]["standing_time"] <= 0.1
 
 
+def test_a_policy_is_evaluated_with_the_action_map_it_learned_under(tmp_path):
+    from hbc.rl import SacController
+
+    setup = prepare("myofullbody")
+    learned = SacSettings(timesteps=30, learning_starts=20, batch_size=16, episode_seconds=0.05,
+                          action_map="linear", action_period=0.02)
+    train_sac(setup, learned, tmp_path / "sac.zip", tmp_path / "curve.csv")
+    controller = SacController(setup, tmp_path / "sac.zip", SacSettings())  # the defaults: sigmoid, 0.01 s
+    assert controller.action_map == "linear" and controller.period == 0.02
+
+
 def test_env_rewards_the_alive_bonus_minus_the_cost_and_ends_at_a_fall():
     env = BalanceEnv(prepare("myofullbody"), SacSettings(episode_seconds=3.0))
     obs, _ = env.reset(seed=1)
