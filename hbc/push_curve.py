@@ -10,7 +10,9 @@ of standing on impulse with the device as a factor and its interaction with impu
     logit P(stand) = b0 + b1·impulse + b2·exo + b3·impulse·exo
 
 The threshold of a device is the impulse at P = 0.5, −(b0 + b2·e)/(b1 + b3·e); its interval and
-that of the shift (with − without) come from the delta method on the fit's covariance.
+that of the shift (with − without) come from the delta method on the fit's covariance. Where
+one device's levels jump from all standing to all falling, its own slope has no finite
+estimate; then both devices share one slope (b3 = 0) and the table says so.
 """
 
 from __future__ import annotations
@@ -102,8 +104,6 @@ def fit_curves(trials: list[dict]) -> list[dict]:
     device with its 95 % interval, and the shift with − without with its interval and the
     likelihood-ratio p-value of the device terms (b2 = b3 = 0). Rows: direction, device
     ('none', the device, or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, note."""
-    import warnings
-
     import statsmodels.api as sm
     from scipy import stats
 
@@ -120,14 +120,24 @@ def fit_curves(trials: list[dict]) -> list[dict]:
         base = {"direction": direction, "trials": len(rows)}
         note = ""
         try:
-            with np.errstate(all="ignore"), warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # separation is checked below, and said in the note
-                res = sm.Logit(y, X).fit(disp=0, maxiter=200)
-            params, cov = np.asarray(res.params), np.asarray(res.cov_params())
-            if not (np.all(np.isfinite(params)) and np.all(np.isfinite(cov))) or not res.mle_retvals.get("converged", True):
-                raise np.linalg.LinAlgError("no finite fit")
-        except Exception as e:  # perfect separation, or all stood / all fell
-            note = f"no logistic fit ({type(e).__name__}): the levels do not span the threshold"
+            res, params, cov = _logit(y, X)
+        except Exception as e:  # separation, or all stood / all fell
+            fit_error = e
+            res = None
+        if res is None and both:
+            # One device's outcomes switch from all standing to all falling at one level (quasi-
+            # separation), so its own slope has no finite estimate. The parallel-curves model (a
+            # common slope, the device shifts the curve: relative potency in bioassay) still has one
+            # where the other device's curve is measured.
+            try:
+                res, params, cov = _logit(y, X[:, :3])
+                params, cov = np.r_[params, 0.0], np.pad(cov, (0, 1))
+                note = ("common slope: the device's own slope has no finite fit (its levels jump from all "
+                        "standing to all falling), so both curves share one")
+            except Exception as e:
+                fit_error = e
+        if res is None:
+            note = f"no logistic fit ({type(fit_error).__name__}): the levels do not span the threshold"
             for device in devices:
                 out.append({**base, "device": device, "threshold": math.nan, "ci_low": math.nan, "ci_high": math.nan,
                             "p_value": math.nan, "slope": math.nan, "note": note})
@@ -148,11 +158,29 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             g = g1 - g0
             se = float(np.sqrt(g @ cov @ g))
             reduced = sm.Logit(y, X[:, :2]).fit(disp=0, maxiter=200)
-            p = float(stats.chi2.sf(2 * (res.llf - reduced.llf), 2))
+            device_terms = int(res.df_model) - 1
+            p = float(stats.chi2.sf(2 * (res.llf - reduced.llf), device_terms))
             out.append({**base, "device": "shift", "threshold": float(x1 - x0), "ci_low": float(x1 - x0 - Z95 * se),
                         "ci_high": float(x1 - x0 + Z95 * se), "p_value": p, "slope": math.nan,
-                        "note": "with − without; likelihood-ratio test of the device terms"})
+                        "note": "with − without; likelihood-ratio test of the device terms"
+                                + ("; " + note if note else "")})
     return out
+
+
+def _logit(y: np.ndarray, X: np.ndarray):
+    """statsmodels' logistic fit, its parameters and covariance; LinAlgError where it has no
+    finite, converged estimate."""
+    import warnings
+
+    import statsmodels.api as sm
+
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # separation shows as no finite fit, said in the note
+        res = sm.Logit(y, X).fit(disp=0, maxiter=200)
+    params, cov = np.asarray(res.params), np.asarray(res.cov_params())
+    if not (np.all(np.isfinite(params)) and np.all(np.isfinite(cov))) or not res.mle_retvals.get("converged", True):
+        raise np.linalg.LinAlgError("no finite fit")
+    return res, params, cov
 
 
 def curve(params_row: dict, impulse: np.ndarray) -> np.ndarray:

@@ -67,6 +67,28 @@ def test_the_fit_finds_each_threshold_and_the_shift():
     assert push_curve.curve(rows["none"], [rows["none"]["threshold"]])[0] == pytest.approx(0.5)
 
 
+def test_a_device_whose_levels_jump_from_all_to_none_shares_the_other_slope():
+    # the forward curve at MyoFullBody's defaults, 10 seeds: the device stood 10, 10, 2, 0 and 0
+    # of 10 (quasi-separated at 23 N·s), no device 9, 7, 2, 0, 0
+    stood = {"none": (9, 7, 2, 0, 0), "fixed": (10, 10, 2, 0, 0)}
+    rows = [{"device": dev, "direction": "forward", "level": k, "impulse": imp, "stood": i < n}
+            for dev, counts in stood.items() for k, (imp, n) in enumerate(zip((13, 18, 23, 28, 33), counts))
+            for i in range(10)]
+    out = {r["device"]: r for r in push_curve.fit_curves(rows)}
+    assert out["none"]["slope"] == out["fixed"]["slope"] < 0 and "common slope" in out["fixed"]["note"]
+    assert 18 < out["none"]["threshold"] < out["fixed"]["threshold"] < 23
+    assert out["shift"]["ci_low"] < 0 < out["shift"]["ci_high"] and 0 < out["shift"]["p_value"] < 1
+    # with the device's own slope it has no finite fit
+    with pytest.raises(np.linalg.LinAlgError):
+        push_curve._logit(*_design([r for r in rows if r["device"] == "fixed"]))
+
+
+def _design(rows):
+    y = np.array([r["stood"] for r in rows], float)
+    imp = np.array([r["impulse"] for r in rows], float)
+    return y, np.column_stack([np.ones_like(imp), imp])
+
+
 def test_levels_that_do_not_span_the_threshold_give_no_fit_and_say_so():
     rows = [{"device": "none", "direction": "forward", "level": k, "impulse": imp, "stood": True}
             for k, imp in enumerate((5, 10)) for _ in range(4)]
