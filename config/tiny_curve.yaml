@@ -3,7 +3,7 @@
 model: myofullbody
 model_path: null
 base_seed: 1
-duration: 0.25
+duration: 0.3
 trials_per_shard: 2
 threads_per_trial: 1
 settings:
@@ -14,6 +14,7 @@ push_curve:
   levels: [{force: 50.0, duration: 0.02}, {force: 3000.0, duration: 0.05}]
   trials: 2
   time: 0.02
+  duration: 0.25        # the curve trials' own length; the study's is for its other conditions
   directions: [forward, left]
   devices: [none]
 analysis:

@@ -40,6 +40,8 @@ def curve_conditions(spec: dict) -> dict[str, dict]:
         push = {"times": [float(spec.get("time", 1.0))], "force": r["force"], "duration": r["duration"],
                 "body": spec.get("body", "pelvis"), "direction": r["direction"]}
         c = {"trials": int(spec["trials"]), "seed_key": "push_curve", "push": push}
+        if spec.get("duration") is not None:
+            c["duration"] = float(spec["duration"])
         if r["device"] == "optimised":
             c["exo"] = "optimised"
         elif r["device"] == "fixed":

@@ -108,8 +108,11 @@ def check_study(study: dict, config_files=()) -> dict:
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
         read_yaml(path, "study config")
     conditions = study["conditions"]
-    for key, duration in (("duration", study["duration"]), ("baselines.duration",
-                                                            (study.get("baselines") or {}).get("duration", 1.0))):
+    durations = [("duration", study["duration"]), ("baselines.duration",
+                                                   (study.get("baselines") or {}).get("duration", 1.0))]
+    durations += [(f"conditions.{name}.duration", spec["duration"]) for name, spec in conditions.items()
+                  if spec.get("duration") is not None]
+    for key, duration in durations:
         if not (math.isfinite(duration) and duration >= MIN_DURATION):
             raise ConfigError(f"bad config value {key}={duration!r}: must be a finite number of seconds "
                               f">= {MIN_DURATION} (the body settles onto the floor over its first ~30 ms)")
@@ -139,10 +142,11 @@ def check_study(study: dict, config_files=()) -> dict:
             if not dot:
                 muscle_names.add((name, key))
         if condition.push:
-            late = [t for t in condition.push.times if t >= study["duration"]]
+            duration = spec.get("duration", study["duration"])
+            late = [t for t in condition.push.times if t >= duration]
             if late:
                 raise ConfigError(f"conditions.{name}.push: a push at {late[0]} s, at or after the trial's end "
-                                  f"(duration {study['duration']} s)")
+                                  f"(duration {duration} s)")
             if condition.push.body not in ("pelvis", "head"):
                 body_names.add((name, condition.push.body))
     if exo:

@@ -178,10 +178,17 @@ class StudyPlan:
 
     def study_sim_seconds(self) -> float:
         """Every analysis rule reads the whole study's frames."""
-        return self.config["duration"] * sum(len(s["seeds"]) for s in self.shards.values())
+        return sum(self.condition_duration(c) * len(s["seeds"]) for (c, _), s in self.shards.items())
+
+    def condition_duration(self, condition: str) -> float:
+        """Simulated seconds of a condition's trials: its own `duration`, else the study's."""
+        return float(self.config["conditions"][condition].get("duration", self.config["duration"]))
+
+    def shard_duration(self, wildcards) -> float:
+        return self.condition_duration(wildcards.condition)
 
     def shard_sim_seconds(self, wildcards) -> float:
-        return len(self.shard_seeds(wildcards)) * self.config["duration"]
+        return len(self.shard_seeds(wildcards)) * self.shard_duration(wildcards)
 
     def shard_runtime(self, wildcards, attempt) -> int:
         return attempt * resources.runtime_minutes(self.model_name, self.planner_config(wildcards.condition),

@@ -114,6 +114,7 @@ def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
     trials = pl.read_parquet(wd / "results/trials/**/*.parquet", hive_partitioning=False)
     curve = trials.filter(pl.col("condition").str.starts_with("curve_"))
     assert curve.height == 2 * 2 * 2  # 2 levels × 2 directions × 2 trials, no device
+    assert set(curve["duration"]) == {0.25}  # push_curve.duration, not the study's 0.3 s
     assert curve.group_by("condition").agg(pl.col("seed").sort()).get_column("seed").to_list().count(
         sorted(curve["seed"].unique().to_list())) == 4  # every condition has the same two seeds
     pushes = {r["condition"]: json.loads(r["condition_changes"])["push"] for r in curve.iter_rows(named=True)}

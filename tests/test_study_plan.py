@@ -53,6 +53,10 @@ BAD = [
     ("baselines: {sac: {epochs: 3}}", "unknown config key baselines.sac.epochs"),
     ("push_curve: {levels: [{force: 9, duration: 0.01}, {force: 99, duration: 0.01}], trials: 1, time: 0.5}",
      "conditions.curve_off_random_0.push: a push at 0.5 s, at or after the trial's end"),
+    ("push_curve: {levels: [{force: 9, duration: 0.01}, {force: 99, duration: 0.01}], trials: 1, time: 0.07, "
+     "duration: 0.07}", "conditions.curve_off_random_0.push: a push at 0.07 s, at or after the trial's end "
+     "(duration 0.07 s)"),
+    ("conditions: {healthy: {trials: 1, duration: 0.01}}", "conditions.healthy.duration=0.01"),
     ("push_curve: {levels: [{force: 9, duration: 0.01}, {force: 99, duration: 0.01}], trials: 1, time: 0.01, "
      "body: wing}", "conditions.curve_off_random_0.push.body: the model has no body 'wing'"),
 ]
@@ -117,6 +121,19 @@ def test_reordered_keys_give_the_same_params():
     b = StudyPlan(tiny("settings: {planner: {top_k: 2, particles: 4}}"))
     w = SimpleNamespace(condition="healthy", shard="0")
     assert a.shard_settings(w) == b.shard_settings(w) and a.exo_tuning_params() == b.exo_tuning_params()
+
+
+def test_a_condition_may_run_for_its_own_duration():
+    import json
+
+    plan = StudyPlan(tiny("push_curve: {levels: [{force: 9, duration: 0.01}, {force: 99, duration: 0.01}], "
+                          "trials: 2, time: 0.05, duration: 0.08}"))
+    curve, healthy = SimpleNamespace(condition="curve_off_random_1", shard="1"), SimpleNamespace(condition="healthy",
+                                                                                                shard="0")
+    assert plan.shard_duration(curve) == 0.08 and plan.shard_duration(healthy) == 0.06  # the study's
+    assert plan.shard_sim_seconds(curve) == pytest.approx(0.08)  # one trial a shard
+    assert plan.study_sim_seconds() == pytest.approx(0.06 * 5 + 0.08 * 4)  # tiny's 5 trials, 4 of the curve
+    assert "duration" not in json.loads(plan.condition_changes(curve))  # a param of its own, not a model change
 
 
 def test_a_push_curve_section_plans_its_conditions_on_one_seed_key():

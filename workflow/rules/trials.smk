@@ -18,7 +18,7 @@ rule simulate_shard:
         code=hbc_code("simulate_shard.py"),
         model=config["model"],
         model_path=config.get("model_path"),
-        duration=config["duration"],
+        duration=PLAN.shard_duration,
         seeds=PLAN.shard_seeds,
         condition=PLAN.condition_changes,
         settings=PLAN.shard_settings,

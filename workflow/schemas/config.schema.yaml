@@ -46,6 +46,9 @@ properties:
         seed_key:
           type: string
           description: trials of conditions with the same key share seeds (default the name)
+        duration:
+          type: number
+          description: simulated seconds of this condition's trials (default the study's duration)
         muscle_force_scale:
           type: object
           additionalProperties:
@@ -92,6 +95,9 @@ properties:
             duration: {type: number, exclusiveMinimum: 0}
       trials: {type: integer, minimum: 1}
       time: {type: number, minimum: 0, default: 1.0}
+      duration:
+        type: number
+        description: simulated seconds of a curve trial (default the study's duration)
       body: {type: string, default: pelvis}
       directions:
         type: array
