@@ -49,6 +49,24 @@ conditions:
     push: {times: [1.0, 2.0, 3.0], force: 90.0, duration: 0.2, body: pelvis}
     exo: optimised            # the device below with the gains Bayesian optimisation found
 
+# The forward push-recovery curve (hbc/push_curve.py): one 0.2 s push at the pelvis at 1 s at
+# 18, 23 and 28 N.s, without and with the tuned device, the same 10 seeds at every level and
+# for both devices, 3 s trials: 60 trials, about 12 minutes of two cores. The levels straddle
+# the thresholds measured at these defaults on 20 seeds (20.5 N.s without the device, 21.6
+# with it; config/push_curve_myofullbody_defaults.yaml, docs/status.md). On those seeds'
+# first 10 this design places the threshold within ±1.8 N.s and the shift within ±2.5 N.s, so
+# it can resolve a shift of about 3.5 N.s (80 % power), not the +1.1 N.s measured at 20 seeds.
+push_curve:
+  levels:
+    - {force: 90.0, duration: 0.2}
+    - {force: 115.0, duration: 0.2}
+    - {force: 140.0, duration: 0.2}
+  trials: 10
+  time: 1.0
+  duration: 3.0
+  directions: [forward]
+  devices: [none, optimised]
+
 # The hip exoskeleton (torque motors at both hip-flexion joints, hbc/exo.py), the search
 # box of its gains and their tuning: objective = −cumulative balance cost, the mean over
 # `trials` seeded trials (the same seeds for every candidate).

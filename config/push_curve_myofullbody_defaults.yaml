@@ -2,8 +2,9 @@
 # planner (0.6 s horizon + 0.2 s terminal term, λ = 3) and its heading and stance terms,
 # where config/push_curve_myofullbody.yaml pinned the settings it was measured under. The
 # same device and gains (the default study's tuning found them again at these defaults), the
-# same seed key and base seed, one 0.2 s push at the pelvis at 1 s at five forces from 65 to
-# 165 N (13 to 33 N.s), 10 seeds: 100 trials of 3 s, about 30 minutes of two cores.
+# same seed key and base seed, one 0.2 s push at the pelvis at 1 s at four forces from 65 to
+# 140 N (13 to 28 N.s), 20 seeds: 160 trials of 3 s, about 45 minutes of two cores. (A first
+# pass on the first 10 seeds also pushed at 165 N, 33 N.s: all 20 trials fell, as at 28 N.s.)
 # snakemake --cores 2 --config study=config/push_curve_myofullbody_defaults.yaml -- results/tables/push_curve.csv
 model: myofullbody
 model_path: null
@@ -19,8 +20,7 @@ push_curve:
     - {force: 90.0, duration: 0.2}
     - {force: 115.0, duration: 0.2}
     - {force: 140.0, duration: 0.2}
-    - {force: 165.0, duration: 0.2}
-  trials: 10
+  trials: 20
   time: 1.0
   directions: [forward]
   devices: [none, fixed]

@@ -1,8 +1,8 @@
 # The push-recovery curve to the body's left at today's MyoFullBody defaults (issue 18), beside
 # the forward one of config/push_curve_myofullbody_defaults.yaml: the profile's planner and
 # cost terms, the same device, gains, seed key and base seed, 20 seeds, one 0.2 s push at the
-# pelvis at 1 s at four forces from 50 to 125 N (10 to 25 N.s, around the 20 N.s that the
-# left curve at the older settings found): 160 trials of 3 s, about 30 minutes of two cores.
+# pelvis at 1 s at three forces from 75 to 125 N (15 to 25 N.s, around the 20 N.s that the
+# left curve at the older settings found): 120 trials of 3 s, about 40 minutes of two cores.
 # snakemake --cores 2 --config study=config/push_curve_myofullbody_left_defaults.yaml -- results/tables/push_curve.csv
 model: myofullbody
 model_path: null
@@ -14,7 +14,6 @@ conditions:
   healthy: {trials: 1}
 push_curve:
   levels:
-    - {force: 50.0, duration: 0.2}
     - {force: 75.0, duration: 0.2}
     - {force: 100.0, duration: 0.2}
     - {force: 125.0, duration: 0.2}
