@@ -69,7 +69,12 @@ push_curve:
 
 # The hip exoskeleton (torque motors at both hip-flexion joints, hbc/exo.py), the search
 # box of its gains and their tuning: objective = −cumulative balance cost, the mean over
-# `trials` seeded trials (the same seeds for every candidate).
+# `trials` seeded trials (the same seeds for every candidate). Measured (benchmarks/
+# tuning_noise.py, docs/status.md): 5 trials separate the tuned gains from zero torque with a
+# signal-to-noise of about 1.2 an evaluation (1.5 with `objective: standing_time`, a
+# difference 30 seeds do not resolve). A paired test at 80 % power would need about 40
+# (standing time) to 65 (cost) trials an evaluation: a cluster tuning can afford that, this
+# study cannot.
 exoskeleton:
   device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
   bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
