@@ -152,7 +152,7 @@ def emg_consistency(soleus_rms_pct: np.ndarray, shares: dict[str, float], refere
                      verdict=verdict(low, high, bound, -1, p), note="Okada & Fujiwara 1984"))
     common = sorted(set(shares) & set(reference_shares))
     if len(common) >= 3:
-        rho, p = stats.spearmanr([shares[m] for m in common], [reference_shares[m] for m in common])
+        rho, p = rank_correlation([shares[m] for m in common], [reference_shares[m] for m in common])
     else:
         rho = p = float("nan")
     rows.append(_row(3, "Simulated activation shares rank like human EMG shares", "Spearman rank correlation",
@@ -162,6 +162,30 @@ def emg_consistency(soleus_rms_pct: np.ndarray, shares: dict[str, float], refere
                                                                      else INCONCLUSIVE),
                      note="Donath et al. 2015, single-leg stance; n is the number of muscles"))
     return rows
+
+
+EXACT_RANK_TEST_MAX_N = 8  # 8! = 40,320 orderings
+
+
+def rank_correlation(x, y) -> tuple[float, float]:
+    """Spearman's ρ and its two-sided p. For a few items (n <= 8: muscles, body regions) the p
+    is exact, over every ordering of x against y; scipy's t approximation gives p = 0 for
+    ρ = 1 at n = 3, where 2 of the 6 orderings reach |ρ| = 1 (p = 1/3)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    rho = float(stats.spearmanr(x, y).statistic)
+    if len(x) > EXACT_RANK_TEST_MAX_N:
+        return rho, float(stats.spearmanr(x, y).pvalue)
+    ry = stats.rankdata(y)
+    ry = ry - ry.mean()
+
+    def rho_of(xs, axis=-1):  # ρ (Pearson's r of the ranks) of each ordering of x against the fixed y
+        rx = stats.rankdata(xs, axis=axis)
+        rx = rx - rx.mean(axis=axis, keepdims=True)
+        return (rx @ ry) / (np.linalg.norm(rx, axis=axis) * np.linalg.norm(ry))
+
+    exact = stats.permutation_test((x,), rho_of, permutation_type="pairings", n_resamples=np.inf,
+                                   alternative="two-sided", vectorized=True)
+    return rho, float(exact.pvalue)
 
 
 def sway_convergence(early: np.ndarray, late: np.ndarray) -> dict:
@@ -274,7 +298,7 @@ def contact_sites(counts: dict[str, int], clinical: dict[str, float], cause: str
     total = sum(counts.values())
     shares = [counts.get(r, 0) / total if total else float("nan") for r in regions]
     if total and len(regions) >= 3 and np.ptp(shares) > 0:
-        rho, p = stats.spearmanr(shares, [clinical[r] for r in regions])
+        rho, p = rank_correlation(shares, [clinical[r] for r in regions])
     else:
         rho = p = float("nan")
     top = ", ".join(sorted(counts, key=counts.get, reverse=True)[:3]) if counts else "no falls"

@@ -92,6 +92,15 @@ def test_sway_that_shrinks_is_convergence():
     assert row["effect"] == pytest.approx(0.25, rel=0.3) and row["verdict"] == SUPPORTED
 
 
+def test_a_rank_correlation_over_a_few_items_has_its_exact_p():
+    rho, p = claims.rank_correlation([0.1, 0.2, 0.7], [1.0, 2.0, 3.0])  # 3 muscles in the same order
+    assert rho == 1.0 and p == pytest.approx(1 / 3)  # 2 of the 3! orderings reach |ρ| = 1
+    rho, p = claims.rank_correlation([1, 2, 3, 4, 5, 6], [6, 5, 4, 3, 2, 1])
+    assert rho == -1.0 and p == pytest.approx(2 / 720)
+    x = np.arange(20.0)
+    assert claims.rank_correlation(x, x)[1] < 1e-6  # many items: scipy's own p
+
+
 def test_contact_sites_rank_correlation():
     clinical = {"hip_pelvis": 0.95, "torso_shoulder": 0.79, "elbow_forearm": 0.78, "hand_wrist": 0.71,
                 "knee_shin": 0.44, "head": 0.35}
