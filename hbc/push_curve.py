@@ -11,8 +11,8 @@ of standing on impulse with the device as a factor and its interaction with impu
 
 The threshold of a device is the impulse at P = 0.5, −(b0 + b2·e)/(b1 + b3·e); its interval and
 that of the shift (with − without) come from the delta method on the fit's covariance. Where
-one device's levels jump from all standing to all falling, its own slope has no finite
-estimate; then both devices share one slope (b3 = 0) and the table says so.
+one device's trials all stand below one level and all fall above it, its own slope has no
+finite estimate; then both devices share one slope (b3 = 0) and the table says so.
 """
 
 from __future__ import annotations
@@ -127,15 +127,15 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             fit_error = e
             res = None
         if res is None and both:
-            # One device's outcomes switch from all standing to all falling at one level (quasi-
+            # One device's trials all stand below one level and all fall above it (quasi-
             # separation), so its own slope has no finite estimate. The parallel-curves model (a
             # common slope, the device shifts the curve: relative potency in bioassay) still has one
             # where the other device's curve is measured.
             try:
                 res, params, cov = _logit(y, X[:, :3])
                 params, cov = np.r_[params, 0.0], np.pad(cov, (0, 1))
-                note = ("common slope: the device's own slope has no finite fit (its levels jump from all "
-                        "standing to all falling), so both curves share one")
+                note = ("common slope: one device's own slope has no finite fit (its trials all stand below "
+                        "one level and all fall above it), so both curves share one")
             except Exception as e:
                 fit_error = e
         if res is None:
