@@ -51,9 +51,12 @@ def main() -> int:
     seeds = [[trial_seed(study["base_seed"], "tuning_noise", r * a.trials + i) for i in range(a.trials)]
              for r in range(a.repeats)]
     jobs = [(name, r, s) for name in devices for r in range(a.repeats) for s in seeds[r]]
+    scores = []
     with ProcessPoolExecutor(a.workers) as pool:
-        scores = list(pool.map(trial_scores, *zip(*[(study["model"], study.get("model_path"), devices[n], push, s,
-                                                     a.duration, study.get("settings")) for n, _, s in jobs])))
+        for score in pool.map(trial_scores, *zip(*[(study["model"], study.get("model_path"), devices[n], push, s,
+                                                    a.duration, study.get("settings")) for n, _, s in jobs])):
+            scores.append(score)
+            print(f"{len(scores)}/{len(jobs)} trials", file=sys.stderr, flush=True)
     rows = [{"device": n, "repeat": r, "seed": s, **sc} for (n, r, s), sc in zip(jobs, scores)]
     Path(a.csv).parent.mkdir(parents=True, exist_ok=True)
     with open(a.csv, "w", newline="") as fh:
