@@ -34,9 +34,10 @@ conditions:
 
 # Push-recovery curves (hbc/push_curve.py): one push at 1 s per trial at each of 5 impulses,
 # forward, backward and to the left, without and with the tuned exoskeleton, 40 seeds that
-# every level and both devices share: 1,200 trials. The levels are a first guess from
-# MyoFullBody (three 90 N, 0.2 s pushes felled about 3 in 4 trials; docs/status.md) and
-# are to be set from a measured curve on MS-Human-700.
+# every level and both devices share: 1,200 trials. The levels span the forward thresholds
+# measured so far: on MS-Human-700 between 15 and 25 N.s (5 seeds, config/
+# push_curve_ms-human-700.yaml), on MyoFullBody 20.5 N.s forward and 24.9 N.s to the left
+# (20 seeds; docs/status.md). 40 seeds a level is about what a shift of 2 N.s needs.
 push_curve:
   levels:
     - {force: 40.0, duration: 0.2}
