@@ -29,7 +29,7 @@ rule claims:
         model=config["model"],
         reference=PLAN.reference,
         injured=PLAN.injured,
-        duration=config["duration"],
+        duration=PLAN.condition_duration(PLAN.reference),
         settle=ANALYSIS["settle_time"],
         mass=ANALYSIS["balance_region_mass"],
         bin=ANALYSIS["balance_region_bin"],
