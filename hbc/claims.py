@@ -172,9 +172,10 @@ def rank_correlation(x, y) -> tuple[float, float]:
     is exact, over every ordering of x against y; scipy's t approximation gives p = 0 for
     ρ = 1 at n = 3, where 2 of the 6 orderings reach |ρ| = 1 (p = 1/3)."""
     x, y = np.asarray(x, float), np.asarray(y, float)
-    rho = float(stats.spearmanr(x, y).statistic)
+    spearman = stats.spearmanr(x, y)
+    rho = float(spearman.statistic)
     if len(x) > EXACT_RANK_TEST_MAX_N:
-        return rho, float(stats.spearmanr(x, y).pvalue)
+        return rho, float(spearman.pvalue)
     ry = stats.rankdata(y)
     ry = ry - ry.mean()
 

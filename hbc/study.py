@@ -36,6 +36,11 @@ def shard_indices(trials: int, per_shard: int, shard: int) -> list[int]:
     return list(range(shard * per_shard, min(trials, (shard + 1) * per_shard)))
 
 
+def condition_duration(study: dict, name: str) -> float:
+    """Simulated seconds of a condition's trials: its own `duration`, else the study's."""
+    return float(study["conditions"][name].get("duration", study["duration"]))
+
+
 def condition_from_spec(name: str, spec: dict | None) -> Condition:
     """A condition of the study config: muscle_force_scale {muscle or group.side: factor},
     push {times, force, duration, body} and exo {torque_limit, gains, ...}."""
@@ -142,7 +147,7 @@ def check_study(study: dict, config_files=()) -> dict:
             if not dot:
                 muscle_names.add((name, key))
         if condition.push:
-            duration = spec.get("duration", study["duration"])
+            duration = condition_duration(study, name)
             late = [t for t in condition.push.times if t >= duration]
             if late:
                 raise ConfigError(f"conditions.{name}.push: a push at {late[0]} s, at or after the trial's end "

@@ -18,7 +18,7 @@ from .push_curve import curve_levels, with_push_curve
 from .controllers import LEARNED
 from .dynsyn import DynSynSettings
 from .rl import SacSettings
-from .study import check_study, quiet_conditions, reference_condition, shard_plan, trial_seed
+from .study import check_study, condition_duration, quiet_conditions, reference_condition, shard_plan, trial_seed
 
 
 def _json(value) -> str:
@@ -181,8 +181,7 @@ class StudyPlan:
         return sum(self.condition_duration(c) * len(s["seeds"]) for (c, _), s in self.shards.items())
 
     def condition_duration(self, condition: str) -> float:
-        """Simulated seconds of a condition's trials: its own `duration`, else the study's."""
-        return float(self.config["conditions"][condition].get("duration", self.config["duration"]))
+        return condition_duration(self.config, condition)
 
     def shard_duration(self, wildcards) -> float:
         return self.condition_duration(wildcards.condition)
