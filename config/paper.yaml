@@ -53,14 +53,24 @@ push_curve:
 exoskeleton:
   device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
   bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
+  # Tuning that can tell devices apart: 40 trials an evaluation, scored by their mean standing
+  # time. Measured on MyoFullBody (benchmarks/tuning_noise.py, docs/status.md): the tuned
+  # gains against zero torque give a signal-to-noise of 1.5 per 5-trial evaluation with the
+  # standing time, 1.2 with the cost; a paired test at 80 % power needs about 40 trials with
+  # the standing time and 65 with the cost. The standing time's edge (1.31× per trial,
+  # [0.82, 1.56]) is not resolved; it is chosen here because it needs fewer trials. Eight
+  # candidates a step (qLogNEI) share the node's workers. 600 × 40 trials of 5 s is about
+  # 2,400 CPU-hours on MS-Human-700.
   tuning:
     iterations: 600         # as in the paper
     reference: {kp_e: 0.0, kd_e: 0.0, kp_t: 0.0, w: 0.0}   # the zero-torque device first
-    initial: 10
-    trials: 5
+    initial: 16
+    trials: 40
     duration: 5.0
     seed: 0
-    workers: 5
+    workers: 16
+    batch: 8
+    objective: standing_time
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
   push_test: {without: exo_off, with: exo_on}
 

@@ -101,11 +101,17 @@ def _threshold(params: np.ndarray, e: float) -> tuple[float, np.ndarray]:
     return x, grad
 
 
+# the model behind a fit_curves row: both devices with their own slopes; both sharing one slope
+# (where one device's own has no finite fit); a single device's curve; no finite fit at all
+FITS = ("separate slopes", "common slope", "one device", "none")
+
+
 def fit_curves(trials: list[dict]) -> list[dict]:
     """Per direction (and over all directions pooled, "all"): the threshold impulse of each
     device with its 95 % interval, and the shift with − without with its interval and the
     likelihood-ratio p-value of the device terms (b2 = b3 = 0). Rows: direction, device
-    ('none', the device, or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, note."""
+    ('none', the device, or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, fit
+    (which model gave them: FITS), note."""
     import statsmodels.api as sm
     from scipy import stats
 
@@ -120,7 +126,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
         both = len(devices) == 2
         X = np.column_stack([np.ones_like(imp), imp, exo, imp * exo]) if both else np.column_stack([np.ones_like(imp), imp])
         base = {"direction": direction, "trials": len(rows)}
-        note = ""
+        note, fit = "", "separate slopes" if both else "one device"
         try:
             res, params, cov = _logit(y, X)
         except Exception as e:  # separation, or all stood / all fell
@@ -134,6 +140,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             try:
                 res, params, cov = _logit(y, X[:, :3])
                 params, cov = np.r_[params, 0.0], np.pad(cov, (0, 1))
+                fit = "common slope"
                 note = ("common slope: one device's own slope has no finite fit (its trials all stand below "
                         "one level and all fall above it), so both curves share one")
             except Exception as e:
@@ -142,7 +149,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             note = f"no logistic fit ({type(fit_error).__name__}): the levels do not span the threshold"
             for device in devices:
                 out.append({**base, "device": device, "threshold": math.nan, "ci_low": math.nan, "ci_high": math.nan,
-                            "p_value": math.nan, "slope": math.nan, "note": note})
+                            "p_value": math.nan, "slope": math.nan, "fit": "none", "note": note})
             continue
         if not both:
             params, cov = np.r_[params, 0.0, 0.0], np.pad(cov, (0, 2))
@@ -154,7 +161,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             thresholds[device] = (x, g)
             out.append({**base, "device": device, "threshold": float(x), "ci_low": float(x - Z95 * se),
                         "ci_high": float(x + Z95 * se), "p_value": math.nan,
-                        "slope": float(params[1] + params[3] * e), "note": note})
+                        "slope": float(params[1] + params[3] * e), "fit": fit, "note": note})
         if both:
             (x0, g0), (x1, g1) = thresholds["none"], next(v for d, v in thresholds.items() if d != "none")
             g = g1 - g0
@@ -163,7 +170,7 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             device_terms = int(res.df_model) - 1
             p = float(stats.chi2.sf(2 * (res.llf - reduced.llf), device_terms))
             out.append({**base, "device": "shift", "threshold": float(x1 - x0), "ci_low": float(x1 - x0 - Z95 * se),
-                        "ci_high": float(x1 - x0 + Z95 * se), "p_value": p, "slope": math.nan,
+                        "ci_high": float(x1 - x0 + Z95 * se), "p_value": p, "slope": math.nan, "fit": fit,
                         "note": "with − without; likelihood-ratio test of the device terms"
                                 + ("; " + note if note else "")})
     return out

@@ -57,7 +57,7 @@ def test_the_fit_finds_each_threshold_and_the_shift():
     for device, x50 in (("none", 18.0), ("optimised", 22.0)):
         assert rows[device]["ci_low"] < x50 < rows[device]["ci_high"]
         assert rows[device]["ci_high"] - rows[device]["ci_low"] < 2.0
-        assert rows[device]["slope"] < 0
+        assert rows[device]["slope"] < 0 and rows[device]["fit"] == "separate slopes"
     shift = rows["shift"]
     assert shift["ci_low"] < 4.0 < shift["ci_high"] and shift["ci_low"] > 0 and shift["p_value"] < 1e-6
     # a device that changes nothing: the shift's interval holds 0
@@ -75,7 +75,7 @@ def test_a_device_whose_levels_jump_from_all_to_none_shares_the_other_slope():
             for dev, counts in stood.items() for k, (imp, n) in enumerate(zip((13, 18, 23, 28, 33), counts))
             for i in range(10)]
     out = {r["device"]: r for r in push_curve.fit_curves(rows)}
-    assert out["none"]["slope"] == out["fixed"]["slope"] < 0 and "common slope" in out["fixed"]["note"]
+    assert out["none"]["slope"] == out["fixed"]["slope"] < 0 and out["fixed"]["fit"] == "common slope"
     assert 18 < out["none"]["threshold"] < out["fixed"]["threshold"] < 23
     assert out["shift"]["ci_low"] < 0 < out["shift"]["ci_high"] and 0 < out["shift"]["p_value"] < 1
     # with the device's own slope it has no finite fit
@@ -94,6 +94,7 @@ def test_levels_that_do_not_span_the_threshold_give_no_fit_and_say_so():
             for k, imp in enumerate((5, 10)) for _ in range(4)]
     out = push_curve.fit_curves(rows)
     assert len(out) == 1 and np.isnan(out[0]["threshold"]) and "do not span" in out[0]["note"]
+    assert out[0]["fit"] == "none"
     rates = push_curve.level_rates(rows)
     assert [(r["level"], r["trials"], r["stood"]) for r in rates] == [(0, 4, 4), (1, 4, 4)]
     assert rates[0]["ci_low"] < 0.6 and rates[0]["ci_high"] == pytest.approx(1.0)
@@ -128,6 +129,7 @@ def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
     assert set(fits["direction"]) == {"forward", "left", "all"}
     assert (wd / "results/figures/push_curve.png").stat().st_size > 5000
     assert fits["threshold"].is_nan().all() and fits["note"].str.contains("do not span").all()
+    assert (fits["fit"] == "none").all()
     # no device: the glutei table has its columns and no pair
     glutei = pl.read_csv(wd / "results/tables/push_curve_glutei.csv")
     assert glutei.height == 0 and glutei.columns == list(push_curve.GLUTEI_COLUMNS)
