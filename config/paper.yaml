@@ -64,7 +64,7 @@ exoskeleton:
   tuning:
     iterations: 600         # as in the paper
     reference: {kp_e: 0.0, kd_e: 0.0, kp_t: 0.0, w: 0.0}   # the zero-torque device first
-    initial: 16
+    initial: 16             # Sobol points: two batches of 8
     trials: 40
     duration: 5.0
     seed: 0

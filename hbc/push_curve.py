@@ -101,17 +101,13 @@ def _threshold(params: np.ndarray, e: float) -> tuple[float, np.ndarray]:
     return x, grad
 
 
-# the model behind a fit_curves row: both devices with their own slopes; both sharing one slope
-# (where one device's own has no finite fit); a single device's curve; no finite fit at all
-FITS = ("separate slopes", "common slope", "one device", "none")
-
-
 def fit_curves(trials: list[dict]) -> list[dict]:
     """Per direction (and over all directions pooled, "all"): the threshold impulse of each
     device with its 95 % interval, and the shift with − without with its interval and the
     likelihood-ratio p-value of the device terms (b2 = b3 = 0). Rows: direction, device
     ('none', the device, or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, fit
-    (which model gave them: FITS), note."""
+    (the model behind the row: "separate slopes"; "common slope", where one device's own slope
+    has no finite fit; "one device"; "none", no finite fit), note."""
     import statsmodels.api as sm
     from scipy import stats
 
