@@ -9,6 +9,7 @@ finished jobs for MinJobAge seconds.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import signal
 import socket
@@ -32,6 +33,50 @@ def _missing_commands() -> list[str]:
     return [c for c in COMMANDS if not shutil.which(c)]
 
 
+def _terminate(pidfile: Path) -> None:
+    if pidfile.exists():
+        try:
+            os.kill(int(pidfile.read_text().split()[0]), signal.SIGTERM)
+        except (ProcessLookupError, ValueError, IndexError):
+            pass
+
+
+def stop_stale_cluster(conf: Path = CONF, wait: float = 10.0) -> bool:
+    """Take down a test cluster that an interrupted run left behind: its configuration still
+    carries MARK, and names the daemons' pid files. Returns whether there was one.
+
+    A killed pytest never reaches the fixture's `finally`, and the daemons outlive it, so the
+    next run would otherwise find "a slurmctld already running" and skip."""
+    if not conf.exists() or MARK not in conf.read_text():
+        return False
+    pidfiles = re.findall(r"^Slurm(?:ctld|d)PidFile=(.+)$", conf.read_text(), re.MULTILINE)
+    pids = []
+    for f in map(Path, pidfiles):
+        try:
+            pids.append(int(f.read_text().split()[0]))
+        except (OSError, ValueError, IndexError):
+            continue
+        _terminate(f)
+    deadline = time.monotonic() + wait
+    while time.monotonic() < deadline and any(_alive(p) for p in pids):
+        time.sleep(0.2)
+    conf.unlink()
+    return True
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:  # a zombie child of ours has exited already
+        return Path(f"/proc/{pid}/stat").read_text().split(") ", 1)[1][0] != "Z"
+    except (OSError, IndexError):
+        return True
+
+
 def why_not() -> str | None:
     """The reason this machine cannot host the test cluster, or None."""
     _sbin_on_path()
@@ -39,6 +84,7 @@ def why_not() -> str | None:
         return "starting SLURM daemons needs root"
     if CONF.exists() and MARK not in CONF.read_text():
         return f"{CONF} exists and is not the test's own: not replacing a real SLURM configuration"
+    stop_stale_cluster()
     if subprocess.run(["pgrep", "-x", "slurmctld"], capture_output=True).returncode == 0:
         return "a slurmctld is already running"
     if _missing_commands():
@@ -115,11 +161,7 @@ class Cluster:
     def stop(self) -> None:
         subprocess.run(["scancel", "--full", "--quiet", "--user", "root"], capture_output=True)
         for pidfile in reversed(self.pids):
-            if pidfile.exists():
-                try:
-                    os.kill(int(pidfile.read_text().split()[0]), signal.SIGTERM)
-                except (ProcessLookupError, ValueError):
-                    pass
+            _terminate(pidfile)
         for name in ("slurmd", "slurmctld"):
             for _ in range(50):
                 if subprocess.run(["pgrep", "-x", name], capture_output=True).returncode != 0:
