@@ -84,6 +84,10 @@ class GroundTouches:
         self._pending = (t, hit, bodies, data.subtree_linvel[0].copy())
         return True
 
+    def discard_pending(self) -> None:
+        """The step diverged: MuJoCo reset the state, so the contacts found are gone."""
+        self._pending = None
+
     def after_forces(self, data: mujoco.MjData) -> None:
         """After mj_step2: the forces of the contacts found by before_forces."""
         if self._pending is None:

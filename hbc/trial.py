@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Callable
 
 import mujoco
@@ -22,6 +22,10 @@ from .profile import Profile
 from .trial_setup import TrialSetup
 
 _BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+def _diverged(data: mujoco.MjData) -> bool:
+    return any(data.warning[w].number for w in _BAD) or not np.isfinite(data.qpos).all()
 
 
 @dataclass
@@ -45,6 +49,12 @@ class Frames:
     exo_torque: list = field(default_factory=list)  # (2,) N·m left, right; empty without exoskeleton
     exo_power: list = field(default_factory=list)  # (2,) W
     heading: list = field(default_factory=list)  # (2,) the pelvis's forward direction (kept in memory only)
+
+    def drop_incomplete(self) -> None:
+        """Drop a last frame whose state was recorded but not its forces."""
+        n = len(self.contacts)
+        for f in fields(self):
+            del getattr(self, f.name)[n:]
 
 
 @dataclass
@@ -184,18 +194,24 @@ def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: fl
             force = sum((f for t0, t1, f in pushes if t0 <= data.time < t1), np.zeros(3))
             data.xfrc_applied[pushed, :3] = force
         mujoco.mj_step1(model, data)
+        if _diverged(data):  # MuJoCo's auto-reset replaced the state: nothing of it is the trial's
+            diverged = True
+            break
         controller.step(data)  # the state it plans from is the one mj_step1 left unchanged
         recording = step % frame_stride == 0
         if recording:
             record_state()
         touching = touches.before_forces(data)
         mujoco.mj_step2(model, data)
+        if _diverged(data):  # reset inside mj_step2: its contacts and forces are the reset state's
+            touches.discard_pending()
+            if recording:
+                frames.drop_incomplete()
+            diverged = True
+            break
         touches.after_forces(data)
         if recording:
             record_forces()
-        if any(data.warning[w].number for w in _BAD) or not np.isfinite(data.qpos).all():
-            diverged = True
-            break
         if progress is not None:
             progress(data.time, controller.plan_cost)
         if touching and config.stop_after_fall >= 0 and stop_at == np.inf:
