@@ -33,11 +33,18 @@ def _missing_commands() -> list[str]:
     return [c for c in COMMANDS if not shutil.which(c)]
 
 
-def _terminate(pidfile: Path) -> None:
-    if pidfile.exists():
+def _pid(pidfile: Path) -> int | None:
+    try:
+        return int(pidfile.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _terminate(pid: int | None) -> None:
+    if pid is not None:
         try:
-            os.kill(int(pidfile.read_text().split()[0]), signal.SIGTERM)
-        except (ProcessLookupError, ValueError, IndexError):
+            os.kill(pid, signal.SIGTERM)
+        except ProcessLookupError:
             pass
 
 
@@ -47,16 +54,13 @@ def stop_stale_cluster(conf: Path = CONF, wait: float = 10.0) -> bool:
 
     A killed pytest never reaches the fixture's `finally`, and the daemons outlive it, so the
     next run would otherwise find "a slurmctld already running" and skip."""
-    if not conf.exists() or MARK not in conf.read_text():
+    text = conf.read_text() if conf.exists() else ""
+    if MARK not in text:
         return False
-    pidfiles = re.findall(r"^Slurm(?:ctld|d)PidFile=(.+)$", conf.read_text(), re.MULTILINE)
-    pids = []
-    for f in map(Path, pidfiles):
-        try:
-            pids.append(int(f.read_text().split()[0]))
-        except (OSError, ValueError, IndexError):
-            continue
-        _terminate(f)
+    pids = [p for f in re.findall(r"^Slurm(?:ctld|d)PidFile=(.+)$", text, re.MULTILINE)
+            if (p := _pid(Path(f))) is not None]
+    for p in pids:
+        _terminate(p)
     deadline = time.monotonic() + wait
     while time.monotonic() < deadline and any(_alive(p) for p in pids):
         time.sleep(0.2)
@@ -161,7 +165,7 @@ class Cluster:
     def stop(self) -> None:
         subprocess.run(["scancel", "--full", "--quiet", "--user", "root"], capture_output=True)
         for pidfile in reversed(self.pids):
-            _terminate(pidfile)
+            _terminate(_pid(pidfile))
         for name in ("slurmd", "slurmctld"):
             for _ in range(50):
                 if subprocess.run(["pgrep", "-x", name], capture_output=True).returncode != 0:
