@@ -15,6 +15,7 @@ import numpy as np
 
 from .config import CostWeights
 from .errors import ConfigError
+from .posture import pelvis_forward
 from .profile import Profile
 
 TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance",
@@ -97,7 +98,7 @@ class BalanceCost:
 
     def heading(self, s: BalanceState) -> np.ndarray:
         """|yaw| (rad) of the pelvis's forward direction from the profile's `forward`."""
-        f = s.pelvis_rotation.reshape(-1, 3, 3) @ self.pelvis_forward
+        f = pelvis_forward(s.pelvis_rotation, self.pelvis_forward)
         cross = self.facing[0] * f[:, 1] - self.facing[1] * f[:, 0]
         return np.abs(np.arctan2(cross, f[:, :2] @ self.facing))
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from .errors import ConfigError, HbcError
 from .mj import object_id
-from .posture import pelvis_forward_local
+from .posture import pelvis_forward, pelvis_forward_local
 
 GAINS = ("kp_e", "kd_e", "kp_t", "kd_t", "w")
 SIDES = ("left", "right")
@@ -97,7 +97,7 @@ class ExoPolicy:
 
     def tilt(self, pelvis_xmat: np.ndarray) -> np.ndarray:
         """Pelvis tilt (rad, anterior positive) from (n, 9) orientation matrices."""
-        f = pelvis_xmat.reshape(-1, 3, 3) @ self.forward_local
+        f = pelvis_forward(pelvis_xmat, self.forward_local)
         return np.arctan2(-f[:, 2], f @ self.forward)
 
     def tilt_rate(self, pelvis_angvel: np.ndarray) -> np.ndarray:

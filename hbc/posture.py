@@ -59,3 +59,9 @@ def pelvis_forward_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
     ref = posed(model, profile.q_ref)
     forward = np.asarray(profile.forward, float)
     return ref.xmat[profile.pelvis].reshape(3, 3).T @ (forward / np.linalg.norm(forward))
+
+
+def pelvis_forward(pelvis_xmat: np.ndarray, forward_local: np.ndarray) -> np.ndarray:
+    """(n, 3) world directions of the pelvis-fixed `forward_local` (pelvis_forward_local) from
+    (n, 9) or (9,) pelvis orientation matrices."""
+    return np.reshape(pelvis_xmat, (-1, 3, 3)) @ forward_local

@@ -17,7 +17,7 @@ from .exo import exo_actuators
 from .impacts import GroundTouches, forces_per_body, ground_hits
 from .mj import muscle_actuators, object_id
 from .model import place_on_ground
-from .posture import PostureKinematics, pelvis_forward_local
+from .posture import PostureKinematics, pelvis_forward, pelvis_forward_local
 from .profile import Profile
 from .trial_setup import TrialSetup
 
@@ -149,7 +149,7 @@ def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: fl
 
     def heading(d) -> np.ndarray:
         """The pelvis's forward direction, horizontal unit vector (world x, y)."""
-        f = (d.xmat[profile.pelvis].reshape(3, 3) @ forward_local)[:2]
+        f = pelvis_forward(d.xmat[profile.pelvis], forward_local)[0, :2]
         return f / max(float(np.linalg.norm(f)), 1e-12)
 
     def record_state():
