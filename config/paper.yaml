@@ -2,7 +2,7 @@
 #   snakemake --cores 16 --config study=config/paper.yaml model_path=/path/to/mj_fullbody_simple.xml
 # (or set HBC_MS_HUMAN_700); on SLURM add --workflow-profile cluster/slurm. `study=`: this
 # file replaces config/config.yaml instead of being merged over it.
-# On 2 cores this is weeks of compute (about 6 CPU-minutes per MS-Human-700 trial);
+# On 2 cores this is weeks of compute (2-5 CPU-minutes per MS-Human-700 trial of 5 s);
 # see README, "Running at scale".
 
 model: ms-human-700
@@ -60,7 +60,7 @@ exoskeleton:
   # the standing time and 65 with the cost. The standing time's edge (1.31× per trial,
   # [0.82, 1.56]) is not resolved; it is chosen here because it needs fewer trials. Eight
   # candidates a step (qLogNEI) share the node's workers. 600 × 40 trials of 5 s is about
-  # 2,400 CPU-hours on MS-Human-700.
+  # 800-2,000 CPU-hours on MS-Human-700.
   tuning:
     iterations: 600         # as in the paper
     reference: {kp_e: 0.0, kd_e: 0.0, kp_t: 0.0, w: 0.0}   # the zero-torque device first

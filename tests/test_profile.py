@@ -43,7 +43,8 @@ def test_profile_settings_sit_between_defaults_and_the_user(ms_human_path):
     assert effective_config(p.raw.get("settings"), {}).planner.rollout_timestep == 0.002
     user = effective_config(p.raw.get("settings"), {"planner": {"rollout_timestep": 0.003}})
     assert user.planner.rollout_timestep == 0.003 and user.planner.particles == 24  # the profile's
-    assert user.planner.horizon == 0.8  # the default
+    assert user.planner.horizon == 0.6 and user.planner.terminal_time == 0.2  # the profile's
+    assert user.planner.top_k == 3 and user.planner.sigma_scale == 1.0  # the defaults
 
 
 def test_ms_human_700_needs_a_path(monkeypatch):

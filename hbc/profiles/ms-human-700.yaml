@@ -9,6 +9,15 @@ settings:                       # this model's own defaults (a user's --config/-
   planner:
     rollout_timestep: 0.002     # its own timestep: rollouts at 4 ms mispredict and it falls within 1 s
     particles: 24               # with 12 it stood 16 of 20 seeded 5 s trials, with 24 (docs/status.md)
+    # 0.6 s + a 0.2 s terminal term, replanning every 0.12 s, λ = 3: 20 of 20 seeds stood 5 s,
+    # as at the paper's 0.8 s with moving rollout arms, at 2.6x its sim s per CPU-core-second;
+    # push test (seeds 1-20) 6 of 20 against its 5 of 20, and 6 of 20 with welded arms at 0.8 s
+    # (3 seeds lost, 3 saved; no difference is resolved). docs/status.md, issue 15. At λ = 0.1
+    # the shorter horizon lost 2 of 20 seeds (the update there is nearly greedy).
+    horizon: 0.6
+    terminal_time: 0.2
+    execution: 0.12
+    temperature: 3.0
 bodies:
   head: head_neck
   pelvis: pelvis

@@ -1,0 +1,59 @@
+"""Paired comparison of two settings' seeded trials (rows written by standing_rate.py).
+
+python benchmarks/paired_rates.py OLD.csv NEW.csv [--seeds 1-20]
+
+Per setting: how many stood, with the 95 % Wilson interval. Paired by seed (the last row of
+a seed counts): the seeds NEW lost and saved, the exact McNemar p on the discordant pairs,
+and the standing time NEW − OLD with its t interval and the Wilcoxon signed-rank p. A
+trial that diverged counts as fallen.
+"""
+
+import argparse
+import csv
+import sys
+
+from scipy import stats
+
+from hbc.analysis import paired_outcomes, wilson
+
+
+def read(path: str, seeds: set[int] | None) -> dict[int, dict]:
+    with open(path, newline="") as f:
+        rows = {int(r["seed"]): r for r in csv.DictReader(f)}
+    return {s: r for s, r in rows.items() if seeds is None or s in seeds}
+
+
+def seed_range(text: str) -> set[int]:
+    first, _, last = text.partition("-")
+    return set(range(int(first), int(last or first) + 1))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("old")
+    ap.add_argument("new")
+    ap.add_argument("--seeds", type=seed_range, help="first-last, e.g. 1-20 (default: every seed in both)")
+    a = ap.parse_args()
+    old, new = read(a.old, a.seeds), read(a.new, a.seeds)
+    common = sorted(old.keys() & new.keys())
+    if not common:
+        sys.exit("paired_rates: the two files share no seed")
+    for name, rows in (("old", old), ("new", new)):
+        stood = [s for s in common if rows[s]["outcome"] == "stood"]
+        w = wilson(len(stood), len(common))
+        print(f"{name}: {len(stood)} of {len(common)} stood [{w['ci_low']:.2f}, {w['ci_high']:.2f}], seeds {stood}")
+    pairs = [{"outcome_without": old[s]["outcome"], "outcome_with": new[s]["outcome"],
+              "standing_without": float(old[s]["standing_time"]), "standing_with": float(new[s]["standing_time"])}
+             for s in common]
+    r = paired_outcomes(pairs)
+    lost = [s for s in common if old[s]["outcome"] == "stood" and new[s]["outcome"] != "stood"]
+    saved = [s for s in common if old[s]["outcome"] != "stood" and new[s]["outcome"] == "stood"]
+    diff = [p["standing_with"] - p["standing_without"] for p in pairs]
+    wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
+    print(f"new against old, {r['pairs']} pairs: lost {lost}, saved {saved}, exact McNemar p = {r['mcnemar_p']:.2g}; "
+          f"standing time {r['standing_gain_mean']:+.2f} s [{r['standing_gain_low']:+.2f}, "
+          f"{r['standing_gain_high']:+.2f}], Wilcoxon p = {wp:.2g}")
+
+
+if __name__ == "__main__":
+    main()
