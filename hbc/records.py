@@ -6,6 +6,7 @@ from __future__ import annotations
 import glob
 import json
 import os
+import platform
 import socket
 import tempfile
 from importlib.metadata import PackageNotFoundError, version
@@ -81,6 +82,18 @@ def package_versions() -> dict[str, str]:
         except PackageNotFoundError:
             out[name] = "unknown"
     return out
+
+
+def machine() -> dict[str, str]:
+    """The interpreter and the CPU a trial ran on: the same versions can give other numbers on
+    another CPU (its SIMD paths round differently), and a pushed trial near its threshold flips."""
+    cpu = platform.processor() or "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
+    except OSError:
+        pass
+    return {"python": platform.python_version(), "cpu": f"{cpu} ({platform.machine()})"}
 
 
 def frames_path(out: str | os.PathLike) -> Path:

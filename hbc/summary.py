@@ -87,7 +87,7 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,
         "execution": p.execution, "rollout_timestep": p.rollout_timestep,
         "config": json.dumps(config.to_dict(), sort_keys=True), "config_hash": config.digest(),
-        "versions": json.dumps(records.package_versions(), sort_keys=True),
+        "versions": json.dumps({**records.package_versions(), **records.machine()}, sort_keys=True),
     }
 
 

@@ -1,3 +1,4 @@
+import json
 import signal
 import subprocess
 import sys
@@ -53,6 +54,7 @@ def test_short_trial_end_to_end(tmp_path):
     assert row["model"] == "myofullbody" and row["seed"] == 3 and row["condition"] == "healthy"
     assert row["outcome"] in ("stood", "fell", "diverged") and row["particles"] == 4
     assert "mujoco" in row["versions"] and len(row["config_hash"]) == 16
+    assert {"python", "cpu"} <= json.loads(row["versions"]).keys()
     frames = pq.read_table(tmp_path / "trial.frames.parquet")
     assert frames.num_rows == 51  # 500 Hz over 0.1 s, both ends
     f0 = frames.slice(0, 1).to_pylist()[0]
