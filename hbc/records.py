@@ -85,8 +85,8 @@ def package_versions() -> dict[str, str]:
 
 
 def machine() -> dict[str, str]:
-    """The interpreter and the CPU a trial ran on: the same versions can give other numbers on
-    another CPU (its SIMD paths round differently), and a pushed trial near its threshold flips."""
+    """The interpreter and the CPU a trial ran on: with the same versions, another machine may
+    round differently, and a pushed trial near its threshold then flips (docs/status.md)."""
     cpu = platform.processor() or "unknown"
     try:
         with open("/proc/cpuinfo") as f:
