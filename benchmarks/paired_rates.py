@@ -38,16 +38,15 @@ def main():
     common = sorted(old.keys() & new.keys())
     if not common:
         sys.exit("paired_rates: the two files share no seed")
-    for name, rows in (("old", old), ("new", new)):
-        stood = [s for s in common if rows[s]["outcome"] == "stood"]
-        w = wilson(len(stood), len(common))
-        print(f"{name}: {len(stood)} of {len(common)} stood [{w['ci_low']:.2f}, {w['ci_high']:.2f}], seeds {stood}")
+    stood = {name: {s for s in common if rows[s]["outcome"] == "stood"} for name, rows in (("old", old), ("new", new))}
+    for name, seeds in stood.items():
+        w = wilson(len(seeds), len(common))
+        print(f"{name}: {len(seeds)} of {len(common)} stood [{w['ci_low']:.2f}, {w['ci_high']:.2f}], seeds {sorted(seeds)}")
     pairs = [{"outcome_without": old[s]["outcome"], "outcome_with": new[s]["outcome"],
               "standing_without": float(old[s]["standing_time"]), "standing_with": float(new[s]["standing_time"])}
              for s in common]
     r = paired_outcomes(pairs)
-    lost = [s for s in common if old[s]["outcome"] == "stood" and new[s]["outcome"] != "stood"]
-    saved = [s for s in common if old[s]["outcome"] != "stood" and new[s]["outcome"] == "stood"]
+    lost, saved = sorted(stood["old"] - stood["new"]), sorted(stood["new"] - stood["old"])
     diff = [p["standing_with"] - p["standing_without"] for p in pairs]
     wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
     print(f"new against old, {r['pairs']} pairs: lost {lost}, saved {saved}, exact McNemar p = {r['mcnemar_p']:.2g}; "

@@ -9,6 +9,7 @@ import os
 import platform
 import socket
 import tempfile
+from functools import cache
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
@@ -84,6 +85,7 @@ def package_versions() -> dict[str, str]:
     return out
 
 
+@cache  # once a process, not once a trial
 def machine() -> dict[str, str]:
     """The interpreter and the CPU a trial ran on: with the same versions, another machine may
     round differently, and a pushed trial near its threshold then flips (docs/status.md)."""
