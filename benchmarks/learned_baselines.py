@@ -6,6 +6,8 @@ python benchmarks/learned_baselines.py --timesteps 4000 --trials 4 --duration 10
 Trains each agent in its own process (--jobs 2 runs them side by side), then evaluates each
 policy on the baseline seeds of the default study (hbc.study.trial_seed(base_seed,
 "baseline", i)). One row per agent and seed; the training curves are written beside --out.
+A training stopped part way goes on from its checkpoint (beside --out) when the same command
+runs again, so a budget of hours can run in pieces.
 """
 
 import argparse
@@ -34,8 +36,8 @@ def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, d
         group_s = time.perf_counter() - t
         options = {"groups": read_groups(groups, setup.model), "dynsyn": dynsyn}
     policy, curve = out_dir / f"{agent}_policy.zip", out_dir / f"{agent}_training.csv"
-    with open(out_dir / f"{agent}_training.log", "w") as log:
-        done = train_sac(setup, sac, policy, curve, log=log, **options)
+    with open(out_dir / f"{agent}_training.log", "a") as log:
+        done = train_sac(setup, sac, policy, curve, log=log, checkpoint=out_dir / f"{agent}.checkpoint", **options)
     rows = evaluate(agent, model, model_path, seeds, duration, None, out_dir / f"{agent}.parquet", policy=policy,
                     sac_settings=sac)
     return [{"agent": agent, "action_map": sac.action_map, "seed": r["seed"], "outcome": r["outcome"], "standing_time": r["standing_time"],

@@ -1,6 +1,7 @@
 """Paired comparison of two settings' seeded trials (rows written by standing_rate.py).
 
 python benchmarks/paired_rates.py OLD.csv NEW.csv [--seeds 1-20]
+python benchmarks/paired_rates.py RUN.csv RUN.csv --variants none tuned  (rows of exo_mechanisms.py)
 
 Per setting: how many stood, with the 95 % Wilson interval. Paired by seed (the last row of
 a seed counts): the seeds NEW lost and saved, the exact McNemar p on the discordant pairs,
@@ -17,9 +18,9 @@ from scipy import stats
 from hbc.analysis import paired_outcomes, wilson
 
 
-def read(path: str, seeds: set[int] | None) -> dict[int, dict]:
+def read(path: str, seeds: set[int] | None, variant: str | None = None) -> dict[int, dict]:
     with open(path, newline="") as f:
-        rows = {int(r["seed"]): r for r in csv.DictReader(f)}
+        rows = {int(r["seed"]): r for r in csv.DictReader(f) if variant is None or r.get("variant") == variant}
     return {s: r for s, r in rows.items() if seeds is None or s in seeds}
 
 
@@ -33,8 +34,11 @@ def main():
     ap.add_argument("old")
     ap.add_argument("new")
     ap.add_argument("--seeds", type=seed_range, help="first-last, e.g. 1-20 (default: every seed in both)")
+    ap.add_argument("--variants", nargs=2, metavar=("OLD", "NEW"),
+                    help="compare these values of the files' `variant` column")
     a = ap.parse_args()
-    old, new = read(a.old, a.seeds), read(a.new, a.seeds)
+    old_variant, new_variant = a.variants or (None, None)
+    old, new = read(a.old, a.seeds, old_variant), read(a.new, a.seeds, new_variant)
     common = sorted(old.keys() & new.keys())
     if not common:
         sys.exit("paired_rates: the two files share no seed")

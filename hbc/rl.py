@@ -142,25 +142,60 @@ def controls_of(action, action_map: str = "sigmoid") -> np.ndarray:
 
 
 def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, log=sys.stderr,
-              groups: list[list[int]] | None = None, dynsyn=None) -> dict:
+              groups: list[list[int]] | None = None, dynsyn=None, checkpoint=None,
+              checkpoint_every: int = 10_000) -> dict:
     """Train within the budget; write the policy (.zip) and the training curve (one row per
-    episode). With muscle groups: DynSyn (hbc/dynsyn.py) with dynsyn's DynSynSettings."""
+    episode). With muscle groups: DynSyn (hbc/dynsyn.py) with dynsyn's DynSynSettings.
+
+    checkpoint: a file where the training is saved, at the first episode end after every
+    checkpoint_every decisions: the agent, its replay buffer and every random stream (the
+    environment's start states, the physics state, torch's, numpy's and the action space's).
+    A training started with a checkpoint of the same training (model, settings, groups) goes
+    on from it, and ends with the policy an uninterrupted run would give; a checkpoint of
+    another training is replaced. It is removed once the policy is written."""
     import polars as pl
     import torch
     from stable_baselines3 import SAC
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.monitor import Monitor
 
     from .records import atomic_write, write_dataframe
 
     torch.set_num_threads(1)
     env = BalanceEnv(setup, settings)
+    wrapped = Monitor(env)  # what stable-baselines3 would wrap it in; a resumed run resets it
     agent_name = "sac" if groups is None else "dynsyn"
-    episodes, start = [], time.perf_counter()
+    if groups is None:
+        agent_class, extra = SAC, {}
+    else:
+        from .dynsyn import DynSynSettings
+        from .dynsyn_policy import DynSynPolicy, DynSynSAC
+
+        dynsyn = dynsyn or DynSynSettings()
+        agent_class = DynSynSAC
+        extra = dict(weight_amp=dynsyn.weight_amp, weight_start=dynsyn.weight_start)
+    key = _training_key(setup, settings, agent_name, groups, dynsyn)
+    resumed = _read_checkpoint(checkpoint, key, log)
+    episodes, wall_before = (resumed["episodes"], resumed["wall_s"]) if resumed else ([], 0.0)
+    start = time.perf_counter() - wall_before
 
     class Curve(BaseCallback):
         def __init__(self):
             super().__init__()
             self.ret, self.len, self.last = 0.0, 0, 0.0
+            self.saved_at = agent.num_timesteps
+            self.episode_ended = False
+
+        def _on_rollout_start(self) -> None:
+            # between decisions, after the last one's gradient step: the state a resumed run
+            # starts from; only at an episode end, so no episode is cut in two
+            if (checkpoint is not None and self.episode_ended
+                    and agent.num_timesteps - self.saved_at >= checkpoint_every
+                    and agent.num_timesteps < settings.timesteps):
+                _write_checkpoint(checkpoint, key, agent, env, episodes, time.perf_counter() - start)
+                self.saved_at = agent.num_timesteps
+                log.write(f"{agent_name} checkpoint at {agent.num_timesteps} steps: {checkpoint}\n")
+            self.episode_ended = False
 
         def _on_step(self) -> bool:
             self.ret += float(self.locals["rewards"][0])
@@ -170,6 +205,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
                                  "seconds": self.len * settings.action_period,
                                  "wall_s": time.perf_counter() - start})
                 self.ret, self.len = 0.0, 0
+                self.episode_ended = True
             if time.perf_counter() - self.last > 10:
                 self.last = time.perf_counter()
                 wall = self.last - start
@@ -178,19 +214,20 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
                 log.flush()
             return True
 
-    common = dict(learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
-                  learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
-                  device="cpu", verbose=0)
-    if groups is None:
-        agent = SAC("MlpPolicy", env, **common)
+    if resumed:
+        agent = _resume(agent_class, resumed, env, wrapped)
+        log.write(f"{agent_name}: resumed from {checkpoint} at {agent.num_timesteps} steps\n")
     else:
-        from .dynsyn import DynSynSettings
-        from .dynsyn_policy import DynSynPolicy, DynSynSAC
-
-        dynsyn = dynsyn or DynSynSettings()
-        agent = DynSynSAC(DynSynPolicy, env, weight_amp=dynsyn.weight_amp, weight_start=dynsyn.weight_start,
-                          policy_kwargs={"groups": groups, "weight_log_std": dynsyn.weight_log_std}, **common)
-    agent.learn(total_timesteps=settings.timesteps, callback=Curve())
+        common = dict(learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
+                      learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
+                      device="cpu", verbose=0)
+        if groups is not None:
+            extra["policy_kwargs"] = {"groups": groups, "weight_log_std": dynsyn.weight_log_std}
+            agent = agent_class(DynSynPolicy, wrapped, **extra, **common)
+        else:
+            agent = agent_class("MlpPolicy", wrapped, **common)
+    agent.learn(total_timesteps=settings.timesteps - agent.num_timesteps, callback=Curve(),
+                reset_num_timesteps=not resumed)
     # saved with the policy (stable-baselines3 keeps an agent's plain attributes), so that an
     # evaluation decodes its actions the way they were learned
     agent.hbc_action_map, agent.hbc_action_period = settings.action_map, settings.action_period
@@ -199,7 +236,90 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     curve = pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64, "return": pl.Float64,
                                            "seconds": pl.Float64, "wall_s": pl.Float64})
     write_dataframe(curve_out, curve)
-    return {"episodes": len(episodes), "wall_s": time.perf_counter() - start}
+    if checkpoint is not None:
+        Path(checkpoint).unlink(missing_ok=True)
+    return {"episodes": len(episodes), "wall_s": time.perf_counter() - start,
+            "resumed_at": resumed["timesteps"] if resumed else None}
+
+
+def _training_key(setup: TrialSetup, settings: SacSettings, agent: str, groups, dynsyn) -> str:
+    """What makes two trainings the same one: a checkpoint of another is not resumed."""
+    import dataclasses
+    import hashlib
+    import json
+
+    what = {"agent": agent, "model": setup.profile.name, "nq": setup.model.nq, "nu": setup.model.nu,
+            "config": setup.config.digest(), "sac": dataclasses.asdict(settings), "groups": groups,
+            "dynsyn": dataclasses.asdict(dynsyn) if groups is not None and dynsyn is not None else None}
+    return hashlib.sha256(json.dumps(what, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _write_checkpoint(path, key: str, agent, env: "BalanceEnv", episodes: list, wall_s: float) -> None:
+    import io
+    import pickle
+    import random
+
+    import torch
+
+    from .records import atomic_write
+
+    zipped = io.BytesIO()
+    agent.save(zipped)
+    physics = np.empty(mujoco.mj_stateSize(env.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(env.model, env.data, physics, mujoco.mjtState.mjSTATE_INTEGRATION)
+    state = {"key": key, "timesteps": agent.num_timesteps, "agent": zipped.getvalue(),
+             "replay_buffer": agent.replay_buffer, "last_obs": agent._last_obs, "episodes": list(episodes),
+             "wall_s": wall_s, "physics": physics, "start_height": env.start_height,
+             "env_rng": env.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
+             "numpy_rng": np.random.get_state(), "python_rng": random.getstate(),
+             "action_space_rng": agent.action_space.np_random.bit_generator.state}
+
+    def write(tmp):
+        with open(tmp, "wb") as fh:
+            pickle.dump(state, fh, protocol=pickle.HIGHEST_PROTOCOL)
+
+    atomic_write(path, write)
+
+
+def _read_checkpoint(path, key: str, log) -> dict | None:
+    import pickle
+
+    if path is None or not Path(path).exists():
+        return None
+    try:
+        with open(path, "rb") as fh:
+            state = pickle.load(fh)
+    except Exception as e:  # a checkpoint that cannot be read is started over, not trusted
+        log.write(f"checkpoint {path} unreadable ({type(e).__name__}); training from the start\n")
+        return None
+    if not isinstance(state, dict) or state.get("key") != key:
+        log.write(f"checkpoint {path} is of another training (model, settings or groups); training from the start\n")
+        return None
+    return state
+
+
+def _resume(agent_class, state: dict, env: "BalanceEnv", wrapped):
+    import io
+    import random
+
+    import torch
+
+    agent = agent_class.load(io.BytesIO(state["agent"]), env=wrapped, device="cpu")
+    wrapped.reset()  # the monitor's; the environment's own state is put back below
+    agent.replay_buffer = state["replay_buffer"]
+    agent.replay_buffer.device = agent.device
+    # loading re-seeds every stream and discards the last observation; put back the ones the
+    # checkpoint was taken with, so the run goes on as if it had not stopped
+    agent._last_obs = state["last_obs"]
+    torch.set_rng_state(state["torch_rng"])
+    np.random.set_state(state["numpy_rng"])
+    random.setstate(state["python_rng"])
+    agent.action_space.np_random.bit_generator.state = state["action_space_rng"]
+    env.rng.bit_generator.state = state["env_rng"]
+    mujoco.mj_setState(env.model, env.data, state["physics"], mujoco.mjtState.mjSTATE_INTEGRATION)
+    mujoco.mj_forward(env.model, env.data)
+    env.start_height = state["start_height"]
+    return agent
 
 
 class SacController(Controller):

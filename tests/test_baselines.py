@@ -30,6 +30,65 @@ def test_a_tiny_sac_run_trains_and_evaluates(tmp_path):
     assert rows[0]["condition"] == "sac" and 0 < rows[0]["standing_time"] <= 0.1
 
 
+def _policy_parameters(path, agent_class):
+    return {k: v.numpy().copy() for k, v in agent_class.load(path, device="cpu").policy.state_dict().items()}
+
+
+def _killed_after_first_checkpoint(monkeypatch, train):
+    import hbc.rl as rl
+
+    write = rl._write_checkpoint
+
+    def write_then_die(*args, **kwargs):
+        write(*args, **kwargs)
+        raise KeyboardInterrupt  # the job killed right after its first checkpoint
+
+    monkeypatch.setattr(rl, "_write_checkpoint", write_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        train()
+    monkeypatch.setattr(rl, "_write_checkpoint", write)
+
+
+@pytest.mark.parametrize("agent", ["sac", "dynsyn"])
+def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_policy(tmp_path, monkeypatch, agent):
+    from stable_baselines3 import SAC
+
+    from hbc.dynsyn_policy import DynSynSAC
+
+    setup = prepare("myofullbody")
+    settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
+    options = {}
+    if agent == "dynsyn":  # its weights start acting at 50 % of the budget, after the checkpoint
+        build_groups(setup, DynSynSettings(seconds=0.5), tmp_path / "groups.json")
+        options = {"groups": read_groups(tmp_path / "groups.json", setup.model),
+                   "dynsyn": DynSynSettings(weight_start=0.5)}
+    train_sac(setup, settings, tmp_path / "whole.zip", tmp_path / "whole.csv", **options)
+
+    checkpoint = tmp_path / "policy.checkpoint"
+
+    def train(name="resumed", s=settings):
+        return train_sac(setup, s, tmp_path / f"{name}.zip", tmp_path / f"{name}.csv", checkpoint=checkpoint,
+                         checkpoint_every=30, **options)
+
+    _killed_after_first_checkpoint(monkeypatch, train)
+    assert checkpoint.exists() and not (tmp_path / "resumed.zip").exists()
+    done = train()
+    assert 30 <= done["resumed_at"] < 60 and not checkpoint.exists()
+    agent_class = DynSynSAC if agent == "dynsyn" else SAC
+    whole = _policy_parameters(tmp_path / "whole.zip", agent_class)
+    resumed = _policy_parameters(tmp_path / "resumed.zip", agent_class)
+    assert whole.keys() == resumed.keys()
+    for k in whole:
+        np.testing.assert_array_equal(resumed[k], whole[k], err_msg=k)
+    curve = [line.rsplit(",", 1)[0] for line in (tmp_path / "whole.csv").read_text().splitlines()]
+    assert [line.rsplit(",", 1)[0] for line in (tmp_path / "resumed.csv").read_text().splitlines()] == curve
+
+    if agent == "sac":  # a checkpoint of another training (here another budget) is not resumed
+        _killed_after_first_checkpoint(monkeypatch, lambda: train("x"))
+        other = SacSettings(timesteps=40, learning_starts=20, batch_size=16, episode_seconds=0.05)
+        assert train("o", other)["resumed_at"] is None and not checkpoint.exists()
+
+
 def test_a_policy_is_evaluated_with_the_action_map_it_learned_under(tmp_path):
     from hbc.rl import SacController
 
