@@ -1,0 +1,28 @@
+# The push-recovery curve backward at today's MyoFullBody defaults (issue 18), beside the
+# forward and left ones (config/push_curve_myofullbody_defaults.yaml, _left_defaults.yaml): the
+# profile's planner and cost terms, the same device, gains, seed key and base seed, 20 seeds,
+# one 0.2 s push at the pelvis at 1 s at three forces from 110 to 170 N (22 to 34 N.s, around
+# the 26.2 N.s that the backward curve at the older settings found): 120 trials of 3 s, about
+# 40 minutes of two cores.
+# snakemake --cores 2 --config study=config/push_curve_myofullbody_backward_defaults.yaml -- results/tables/push_curve.csv
+model: myofullbody
+model_path: null
+base_seed: 2026
+duration: 3.0
+trials_per_shard: 2
+threads_per_trial: 1
+conditions:
+  healthy: {trials: 1}
+push_curve:
+  levels:
+    - {force: 110.0, duration: 0.2}
+    - {force: 140.0, duration: 0.2}
+    - {force: 170.0, duration: 0.2}
+  trials: 20
+  time: 1.0
+  directions: [backward]
+  devices: [none, fixed]
+  exo: {kp_e: 118.504798412323, kd_e: 9.502143859863281, kp_t: 197.79168367385864, w: 0.3138517439365387,
+        kd_t: 20.0, torque_limit: 60.0, tilt_sigma: 0.03, tilt_range: 0.3}
+analysis:
+  settle_time: 0.5
