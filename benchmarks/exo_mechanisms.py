@@ -14,25 +14,18 @@ not help").
 """
 
 import argparse
-import csv
 import json
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from rows import append_rows, seed_list  # noqa: E402
+
 AT_LIMIT = 0.99  # |torque| at or above this share of the limit counts as saturated
-
-
-def seed_list(text: str) -> list[int]:
-    seeds = []
-    for part in text.split(","):
-        lo, _, hi = part.partition("-")
-        seeds += list(range(int(lo), int(hi) + 1)) if hi else [int(lo)]
-    return seeds
 
 
 def parse_variant(text: str) -> tuple[str, dict | None]:
@@ -70,11 +63,13 @@ def one(model, model_path, name, exo, push, seed, duration, overrides):
            "cpu_s": time.process_time() - cpu, "config_hash": row["config_hash"],
            "exo": json.dumps(setup.condition.exo.to_dict() if setup.condition.exo else None, sort_keys=True)}
     f = result.frames
+    tau = None
     if setup.condition.exo is not None and f.exo_torque:
         t = np.asarray(f.time)
         end = row["fall_onset_time"] if row["fall_onset_time"] is not None else t[-1]
         window = (t >= push["times"][0]) & (t <= end)
         tau = np.abs(np.asarray(f.exo_torque))[window]
+    if tau is not None and tau.size:  # a fall before the push leaves no frames to measure
         limit = setup.condition.exo.torque_limit
         out.update(torque_mean=float(tau.mean()), torque_max=float(tau.max()),
                    at_limit_share=float((tau >= AT_LIMIT * limit).any(axis=1).mean()) if limit > 0 else None)
@@ -103,23 +98,10 @@ def main():
     seeds = seed_list(a.seeds)
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     jobs = [(name, exo, s) for s in seeds for name, exo in variants]  # seed-major: pairs finish together
-    start, done = time.time(), 0
-    with ProcessPoolExecutor(a.jobs) as ex, open(a.out, "a", newline="") as fh:
+    with ProcessPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.model, a.model_path, name, exo, push, s, a.duration, a.set) for name, exo, s in jobs]
-        writer = None
-        for fut in as_completed(futs):
-            row = fut.result()
-            if writer is None:
-                writer = csv.DictWriter(fh, fieldnames=list(row))
-                if fh.tell() == 0:
-                    writer.writeheader()
-            writer.writerow(row)
-            fh.flush()
-            done += 1
-            wall = time.time() - start
-            print(f"[{done}/{len(jobs)}, {wall:.0f} s, ETA {wall / done * (len(jobs) - done):.0f} s] "
-                  f"{row['variant']} seed {row['seed']}: {row['outcome']} {row['standing_time']:.2f} s "
-                  f"({row['cpu_s']:.0f} CPU s)", flush=True)
+        append_rows(futs, a.out, lambda row: f"{row['variant']} seed {row['seed']}: {row['outcome']} "
+                    f"{row['standing_time']:.2f} s ({row['cpu_s']:.0f} CPU s)")
     return 0
 
 

@@ -16,6 +16,7 @@ import sys
 from scipy import stats
 
 from hbc.analysis import paired_outcomes, wilson
+from rows import seed_list
 
 
 def read(path: str, seeds: set[int] | None, variant: str | None = None) -> dict[int, dict]:
@@ -24,16 +25,11 @@ def read(path: str, seeds: set[int] | None, variant: str | None = None) -> dict[
     return {s: r for s, r in rows.items() if seeds is None or s in seeds}
 
 
-def seed_range(text: str) -> set[int]:
-    first, _, last = text.partition("-")
-    return set(range(int(first), int(last or first) + 1))
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("old")
     ap.add_argument("new")
-    ap.add_argument("--seeds", type=seed_range, help="first-last, e.g. 1-20 (default: every seed in both)")
+    ap.add_argument("--seeds", type=lambda t: set(seed_list(t)), help="e.g. 1-20 or 1,4,7 (default: every seed in both)")
     ap.add_argument("--variants", nargs=2, metavar=("OLD", "NEW"),
                     help="compare these values of the files' `variant` column")
     a = ap.parse_args()

@@ -8,11 +8,11 @@ appended to --out (CSV) as it finishes.
 """
 
 import argparse
-import csv
 import os
 import sys
-import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import ProcessPoolExecutor
+
+from rows import append_rows, seed_list
 
 
 def one(model, model_path, seed, duration, overrides, condition):
@@ -42,7 +42,7 @@ def main():
     ap.add_argument("--model-path")
     ap.add_argument("--trials", type=int, default=20)
     ap.add_argument("--first-seed", type=int, default=1)
-    ap.add_argument("--seeds", help="comma-separated seeds instead of --first-seed/--trials")
+    ap.add_argument("--seeds", help="e.g. 1-20 or 1,4,7, instead of --first-seed/--trials")
     ap.add_argument("--duration", type=float, default=5.0)
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
@@ -51,23 +51,11 @@ def main():
     ap.add_argument("--out", default="results/standing_rate.csv")
     a = ap.parse_args()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
-    seeds = [int(x) for x in a.seeds.split(",")] if a.seeds else range(a.first_seed, a.first_seed + a.trials)
-    a.trials = len(seeds)
-    rows, start = [], time.time()
-    with ProcessPoolExecutor(a.jobs) as ex, open(a.out, "a", newline="") as fh:
+    seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
+    with ProcessPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition) for s in seeds]
-        writer = None
-        for f in as_completed(futs):
-            row = f.result()
-            rows.append(row)
-            if writer is None:
-                writer = csv.DictWriter(fh, fieldnames=list(row))
-                if fh.tell() == 0:
-                    writer.writeheader()
-            writer.writerow(row)
-            fh.flush()
-            print(f"[{len(rows)}/{a.trials}, {time.time() - start:.0f} s] seed {row['seed']}: {row['outcome']} "
-                  f"standing {row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)", flush=True)
+        rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
+                           f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] == "stood" for r in rows)
     print(f"{a.model}: {stood}/{len(rows)} stood {a.duration:g} s ({100 * stood / len(rows):.0f} %)")
     return 0

@@ -1,0 +1,35 @@
+"""What the trial benchmarks share: seed lists and per-trial rows appended to a CSV as they finish."""
+
+import csv
+import time
+from concurrent.futures import as_completed
+
+
+def seed_list(text: str) -> list[int]:
+    """'1-20', '1,4,7' or '1-5,9' as a list of seeds."""
+    seeds = []
+    for part in text.split(","):
+        first, _, last = part.partition("-")
+        seeds += list(range(int(first), int(last or first) + 1))
+    return seeds
+
+
+def append_rows(futures, path, describe) -> list[dict]:
+    """Append each future's row (a dict) to the CSV at path as it finishes, with a header if the
+    file is new, and print describe(row) with the count and an ETA. Returns the rows."""
+    rows, start = [], time.time()
+    with open(path, "a", newline="") as fh:
+        writer = None
+        for fut in as_completed(futures):
+            row = fut.result()
+            rows.append(row)
+            if writer is None:
+                writer = csv.DictWriter(fh, fieldnames=list(row))
+                if fh.tell() == 0:
+                    writer.writeheader()
+            writer.writerow(row)
+            fh.flush()
+            wall = time.time() - start
+            eta = wall / len(rows) * (len(futures) - len(rows))
+            print(f"[{len(rows)}/{len(futures)}, {wall:.0f} s, ETA {eta:.0f} s] {describe(row)}", flush=True)
+    return rows
