@@ -7,7 +7,8 @@ Trains each agent in its own process (--jobs 2 runs them side by side), then eva
 policy on the baseline seeds of the default study (hbc.study.trial_seed(base_seed,
 "baseline", i)). One row per agent and seed; the training curves are written beside --out.
 A training stopped part way goes on from its checkpoint (beside --out) when the same command
-runs again, so a budget of hours can run in pieces.
+runs again, so a budget of hours can run in pieces. The policy on the way is kept every
+--snapshot-every decisions (beside --out, in snapshots/), for benchmarks/learning_curve.py.
 """
 
 import argparse
@@ -19,7 +20,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 
-def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir):
+def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir, snapshot_every):
     from hbc.baselines import evaluate
     from hbc.dynsyn import DynSynSettings, build_groups, read_groups
     from hbc.rl import SacSettings, train_sac
@@ -37,7 +38,10 @@ def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, d
         options = {"groups": read_groups(groups, setup.model), "dynsyn": dynsyn}
     policy, curve = out_dir / f"{agent}_policy.zip", out_dir / f"{agent}_training.csv"
     with open(out_dir / f"{agent}_training.log", "a") as log:
-        done = train_sac(setup, sac, policy, curve, log=log, checkpoint=out_dir / f"{agent}.checkpoint", **options)
+        snapshots = out_dir / "snapshots"
+        snapshots.mkdir(exist_ok=True)
+        done = train_sac(setup, sac, policy, curve, log=log, checkpoint=out_dir / f"{agent}.checkpoint",
+                         snapshots=snapshots, snapshot_every=snapshot_every, **options)
     rows = evaluate(agent, model, model_path, seeds, duration, None, out_dir / f"{agent}.parquet", policy=policy,
                     sac_settings=sac)
     return [{"agent": agent, "action_map": sac.action_map, "seed": r["seed"], "outcome": r["outcome"], "standing_time": r["standing_time"],
@@ -58,6 +62,8 @@ def main():
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--base-seed", type=int, default=2026)
     ap.add_argument("--agents", nargs="+", default=["sac", "dynsyn"])
+    ap.add_argument("--snapshot-every", type=int, default=100_000,
+                    help="decisions between policy snapshots (beside --out, for benchmarks/learning_curve.py)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
@@ -70,7 +76,7 @@ def main():
     out_dir.mkdir(parents=True, exist_ok=True)
     with ProcessPoolExecutor(a.jobs) as pool:
         futures = [pool.submit(train_and_evaluate, agent, a.model, a.model_path, sac, json.loads(a.dynsyn), seeds,
-                               a.duration, out_dir) for agent in a.agents]
+                               a.duration, out_dir, a.snapshot_every) for agent in a.agents]
         rows = [r for f in futures for r in f.result()]
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))

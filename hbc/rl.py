@@ -143,7 +143,7 @@ def controls_of(action, action_map: str = "sigmoid") -> np.ndarray:
 
 def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, log=sys.stderr,
               groups: list[list[int]] | None = None, dynsyn=None, checkpoint=None,
-              checkpoint_every: int = 10_000) -> dict:
+              checkpoint_every: int = 10_000, snapshots=None, snapshot_every: int = 100_000) -> dict:
     """Train within the budget; write the policy (.zip) and the training curve (one row per
     episode). With muscle groups: DynSyn (hbc/dynsyn.py) with dynsyn's DynSynSettings.
 
@@ -152,7 +152,12 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     environment's start states, the physics state, torch's, numpy's and the action space's).
     A training started with a checkpoint of the same training (model, settings, groups) goes
     on from it, and ends with the policy an uninterrupted run would give; a checkpoint of
-    another training is replaced. It is removed once the policy is written."""
+    another training is replaced. It is removed once the policy is written.
+
+    snapshots: a folder where the policy is also written, as `<agent>_<decisions>.zip`, at the
+    first episode end after every snapshot_every decisions, so that one training gives what the
+    agent reaches at each budget on its way (benchmarks/learning_curve.py). Writing one draws
+    no random number: the training goes on as it would without."""
     import polars as pl
     import torch
     from stable_baselines3 import SAC
@@ -184,6 +189,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
             super().__init__()
             self.ret, self.len, self.last = 0.0, 0, 0.0
             self.saved_at = agent.num_timesteps
+            self.snapshot_index = agent.num_timesteps // snapshot_every
             self.episode_ended = False
 
         def _on_rollout_start(self) -> None:
@@ -195,6 +201,13 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
                 _write_checkpoint(checkpoint, key, agent, env, episodes, time.perf_counter() - start)
                 self.saved_at = agent.num_timesteps
                 log.write(f"{agent_name} checkpoint at {agent.num_timesteps} steps: {checkpoint}\n")
+            if (snapshots is not None and self.episode_ended
+                    and agent.num_timesteps // snapshot_every > self.snapshot_index
+                    and agent.num_timesteps < settings.timesteps):
+                self.snapshot_index = agent.num_timesteps // snapshot_every
+                path = Path(snapshots) / f"{agent_name}_{agent.num_timesteps:07d}.zip"
+                _save_policy(agent, settings, path)
+                log.write(f"{agent_name} snapshot at {agent.num_timesteps} steps: {path}\n")
             self.episode_ended = False
 
         def _on_step(self) -> bool:
@@ -228,11 +241,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
             agent = agent_class("MlpPolicy", wrapped, **common)
     agent.learn(total_timesteps=settings.timesteps - agent.num_timesteps, callback=Curve(),
                 reset_num_timesteps=not resumed)
-    # saved with the policy (stable-baselines3 keeps an agent's plain attributes), so that an
-    # evaluation decodes its actions the way they were learned
-    agent.hbc_action_map, agent.hbc_action_period = settings.action_map, settings.action_period
-    atomic_write(policy_out, lambda tmp: agent.save(Path(tmp).with_suffix(".zip")) or
-                 Path(tmp).with_suffix(".zip").replace(tmp))
+    _save_policy(agent, settings, policy_out)
     curve = pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64, "return": pl.Float64,
                                            "seconds": pl.Float64, "wall_s": pl.Float64})
     write_dataframe(curve_out, curve)
@@ -240,6 +249,15 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
         Path(checkpoint).unlink(missing_ok=True)
     return {"episodes": len(episodes), "wall_s": time.perf_counter() - start,
             "resumed_at": resumed["timesteps"] if resumed else None}
+
+
+def _save_policy(agent, settings: SacSettings, path) -> None:
+    from .records import atomic_write
+
+    # saved with the policy (stable-baselines3 keeps an agent's plain attributes), so that an
+    # evaluation decodes its actions the way they were learned
+    agent.hbc_action_map, agent.hbc_action_period = settings.action_map, settings.action_period
+    atomic_write(path, lambda tmp: agent.save(Path(tmp).with_suffix(".zip")) or Path(tmp).with_suffix(".zip").replace(tmp))
 
 
 def _training_key(setup: TrialSetup, settings: SacSettings, agent: str, groups, dynsyn) -> str:

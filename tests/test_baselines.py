@@ -89,6 +89,25 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
         assert train("o", other)["resumed_at"] is None and not checkpoint.exists()
 
 
+def test_snapshots_on_the_way_leave_the_training_as_it_was(tmp_path):
+    from stable_baselines3 import SAC
+
+    from hbc.rl import SacController
+
+    setup = prepare("myofullbody")
+    settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
+    train_sac(setup, settings, tmp_path / "plain.zip", tmp_path / "plain.csv")
+    train_sac(setup, settings, tmp_path / "snap.zip", tmp_path / "snap.csv", snapshots=tmp_path, snapshot_every=25)
+    snaps = sorted(tmp_path.glob("sac_*.zip"))
+    assert [int(p.stem.split("_")[1]) // 25 for p in snaps] == [1, 2]  # one per 25 decisions, not at the end
+    plain, snap = _policy_parameters(tmp_path / "plain.zip", SAC), _policy_parameters(tmp_path / "snap.zip", SAC)
+    for k in plain:
+        np.testing.assert_array_equal(snap[k], plain[k], err_msg=k)
+    first = _policy_parameters(snaps[0], SAC)
+    assert any(not np.array_equal(first[k], plain[k]) for k in plain)  # the policy as it was then
+    assert SacController(setup, snaps[0]).action_map == settings.action_map
+
+
 def test_a_policy_is_evaluated_with_the_action_map_it_learned_under(tmp_path):
     from hbc.rl import SacController
 

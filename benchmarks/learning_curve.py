@@ -1,0 +1,81 @@
+"""What a learned baseline reaches at each budget on its way: the policy snapshots of one
+training (train_sac's `snapshots`, named <agent>_<decisions>.zip) or its checkpoint
+(<agent>.checkpoint, the training as it stands), each evaluated on the same seeded trials.
+
+python benchmarks/learning_curve.py RUN/snapshots/*.zip RUN/sac.checkpoint --trials 20 --duration 60 --out curve.csv
+
+The seeds are the default study's baseline seeds (hbc.study.trial_seed(base_seed, "baseline",
+i)), as in learned_baselines.py, so the rows pair with its final policies' by seed. One row per
+policy and seed, appended to --out as it finishes.
+"""
+
+import argparse
+import pickle
+import sys
+import tempfile
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from rows import append_rows
+
+
+def agent_and_decisions(path: Path) -> tuple[str, int | None]:
+    """'sac_0100000.zip' → ('sac', 100000); 'dynsyn.checkpoint' → ('dynsyn', None: read from it)."""
+    agent, _, decisions = path.stem.partition("_")
+    if agent not in ("sac", "dynsyn"):
+        raise SystemExit(f"{path}: not a policy snapshot or checkpoint of sac or dynsyn (its name says which)")
+    return agent, int(decisions) if decisions.isdigit() else None
+
+
+def one(path, agent, decisions, model, model_path, seed, duration, action_map):
+    from hbc.baselines import evaluate
+    from hbc.rl import SacSettings
+
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = evaluate(agent, model, model_path, [seed], duration, None, Path(tmp) / "trials.parquet", policy=path,
+                        sac_settings=SacSettings(action_map=action_map))
+    r = rows[0]
+    return {"agent": agent, "decisions": decisions, "seed": seed, "outcome": r["outcome"],
+            "standing_time": r["standing_time"], "policy": Path(path).name}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("policies", nargs="+", type=Path)
+    ap.add_argument("--model", default="myofullbody")
+    ap.add_argument("--model-path")
+    ap.add_argument("--trials", type=int, default=20)
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--base-seed", type=int, default=2026)
+    ap.add_argument("--action-map", default="sigmoid",
+                    help="for a checkpoint's policy, which does not record it (a snapshot does)")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    from hbc.study import trial_seed
+
+    seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
+    with tempfile.TemporaryDirectory() as tmp:
+        jobs = []
+        for path in a.policies:
+            if not path.is_file():
+                raise SystemExit(f"{path}: no such file")
+            agent, decisions = agent_and_decisions(path)
+            if path.suffix == ".checkpoint":  # the agent as saved in it, written out as a policy file
+                with open(path, "rb") as fh:
+                    state = pickle.load(fh)
+                decisions = state["timesteps"]
+                policy = Path(tmp) / f"{agent}_{decisions:07d}.zip"
+                policy.write_bytes(state["agent"])
+                del state
+                path = policy
+            jobs.append((str(path), agent, decisions))
+        with ProcessPoolExecutor(a.jobs) as pool:
+            futures = [pool.submit(one, path, agent, decisions, a.model, a.model_path, seed, a.duration, a.action_map)
+                       for path, agent, decisions in jobs for seed in seeds]
+            append_rows(futures, a.out, lambda r: f"{r['agent']} at {r['decisions']} decisions, seed {r['seed']}: "
+                                                  f"{r['outcome']} {r['standing_time']:.2f} s")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
