@@ -12,9 +12,11 @@ duration: 5.0
 trials_per_shard: 2
 threads_per_trial: 1
 # as measured (docs/status.md): the profile's defaults before it moved to a 0.6 s horizon with a
-# terminal term, 0.12 s execution and λ = 3; drop these to run at today's defaults
+# terminal term, 0.12 s execution and λ = 3 and took the heading and stance terms; drop these
+# to run at today's defaults
 settings:
   planner: {horizon: 0.8, terminal_time: 0.0, execution: 0.1, temperature: 0.1}
+  cost: {heading: 0, stance: 0}
 conditions:
   healthy: {trials: 20}
   injured: {trials: 20, seed_key: healthy, muscle_force_scale: {rectus_femoris.left: 0.1}}

@@ -14,9 +14,11 @@ duration: 3.0
 trials_per_shard: 1
 threads_per_trial: 1
 # as measured (docs/status.md): the profile's defaults before it moved to a 0.6 s horizon with a
-# terminal term, 0.12 s execution and λ = 3; drop these to run at today's defaults
+# terminal term, 0.12 s execution and λ = 3 and took the heading and stance terms; drop these
+# to run at today's defaults
 settings:
   planner: {horizon: 0.8, terminal_time: 0.0, execution: 0.1, temperature: 0.1}
+  cost: {heading: 0, stance: 0}
 conditions:
   healthy: {trials: 1}
 push_curve:

@@ -1,6 +1,6 @@
 """The balance cost C = w_H·C_H + w_R·C_R + w_Pc·C_Pc + w_Vc·C_Vc + w_I·C_I, vectorised
 over simulations (leading axis), and four terms the paper does not have, off by default
-(MyoFullBody's profile sets the heading and the stance term): w_heading·|pelvis yaw from the
+(both shipped profiles set the heading and the stance term): w_heading·|pelvis yaw from the
 start's facing|, w_qvel·|q̇| over the same joints as C_I, w_stance·|distance between the feet
 − the natural posture's| (docs/status.md, "Standing to 60 s: heading and stance terms"), and
 w_travel·(mean horizontal travel of the support points since the rollout began), which only

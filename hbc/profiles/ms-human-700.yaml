@@ -18,6 +18,15 @@ settings:                       # this model's own defaults (a user's --config/-
     terminal_time: 0.2
     execution: 0.12
     temperature: 3.0
+  cost:
+    # MyoFullBody's two terms the paper does not have: the pelvis's yaw from its start facing
+    # (rad) and the change in distance between the feet (m). Six 60 s trials (seeds 101-106)
+    # stood with and without them; with them the largest stance was 21-36 cm against 41-90 and
+    # the pelvis turned 5-10° against 26-69°, smaller on 6 of 6 (p = 0.031); the push test's
+    # seeds 1-20 stood 13 of 20 against 6 (0 lost, 7 saved, McNemar p = 0.016); seeds 1-20 (5 s)
+    # 20 of 20 against 20 of 20; 8-16 % less CPU (docs/status.md, session 35)
+    heading: 30
+    stance: 100
 bodies:
   head: head_neck
   pelvis: pelvis
