@@ -67,6 +67,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    if a.snapshot_every < 1:
+        ap.error(f"--snapshot-every {a.snapshot_every}: expected a positive number of decisions")
     from hbc.study import trial_seed
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]

@@ -23,7 +23,7 @@ def agent_and_decisions(path: Path) -> tuple[str, int | None]:
     """'sac_0100000.zip' → ('sac', 100000); 'dynsyn.checkpoint' → ('dynsyn', None: read from it)."""
     agent, _, decisions = path.stem.partition("_")
     if agent not in ("sac", "dynsyn"):
-        raise SystemExit(f"{path}: not a policy snapshot or checkpoint of sac or dynsyn (its name says which)")
+        raise ValueError(f"{path}: not a policy snapshot or checkpoint of sac or dynsyn (its name says which)")
     return agent, int(decisions) if decisions.isdigit() else None
 
 
@@ -59,8 +59,11 @@ def main():
         jobs = []
         for path in a.policies:
             if not path.is_file():
-                raise SystemExit(f"{path}: no such file")
-            agent, decisions = agent_and_decisions(path)
+                ap.error(f"{path}: no such file")
+            try:
+                agent, decisions = agent_and_decisions(path)
+            except ValueError as e:
+                ap.error(str(e))
             if path.suffix == ".checkpoint":  # the agent as saved in it, written out as a policy file
                 with open(path, "rb") as fh:
                     state = pickle.load(fh)

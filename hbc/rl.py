@@ -164,8 +164,10 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.monitor import Monitor
 
-    from .records import atomic_write, write_dataframe
+    from .records import write_dataframe
 
+    if snapshots is not None and snapshot_every < 1:
+        raise ValueError(f"snapshot_every={snapshot_every}: expected a positive number of decisions")
     torch.set_num_threads(1)
     env = BalanceEnv(setup, settings)
     wrapped = Monitor(env)  # what stable-baselines3 would wrap it in; a resumed run resets it

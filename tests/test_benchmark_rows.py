@@ -33,5 +33,5 @@ def test_rows_are_appended_under_one_header(tmp_path, capsys):
 def test_a_policy_file_names_its_agent_and_budget():
     assert agent_and_decisions(Path("run/snapshots/dynsyn_0100000.zip")) == ("dynsyn", 100000)
     assert agent_and_decisions(Path("run/sac.checkpoint")) == ("sac", None)
-    with pytest.raises(SystemExit, match="not a policy snapshot"):
+    with pytest.raises(ValueError, match="not a policy snapshot"):
         agent_and_decisions(Path("run/ppo_0001000.zip"))
