@@ -10,7 +10,6 @@ policy and seed, appended to --out as it finishes.
 """
 
 import argparse
-import pickle
 import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
@@ -52,6 +51,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    from hbc.rl import policy_from_checkpoint
     from hbc.study import trial_seed
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
@@ -64,14 +64,10 @@ def main():
                 agent, decisions = agent_and_decisions(path)
             except ValueError as e:
                 ap.error(str(e))
-            if path.suffix == ".checkpoint":  # the agent as saved in it, written out as a policy file
-                with open(path, "rb") as fh:
-                    state = pickle.load(fh)
-                decisions = state["timesteps"]
-                policy = Path(tmp) / f"{agent}_{decisions:07d}.zip"
-                policy.write_bytes(state["agent"])
-                del state
-                path = policy
+            if path.suffix == ".checkpoint":
+                written = Path(tmp) / f"{agent}.zip"
+                decisions = policy_from_checkpoint(path, written)
+                path = written.rename(Path(tmp) / f"{agent}_{decisions:07d}.zip")
             jobs.append((str(path), agent, decisions))
         with ProcessPoolExecutor(a.jobs) as pool:
             futures = [pool.submit(one, path, agent, decisions, a.model, a.model_path, seed, a.duration, a.action_map)

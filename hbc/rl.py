@@ -318,6 +318,17 @@ def _read_checkpoint(path, key: str, log) -> dict | None:
     return state
 
 
+def policy_from_checkpoint(checkpoint, policy_out) -> int:
+    """Write the agent a checkpoint holds as a policy file; returns its decisions so far. The
+    file does not record its action map (the checkpoint's agent was saved before it was set)."""
+    import pickle
+
+    with open(checkpoint, "rb") as fh:
+        state = pickle.load(fh)
+    Path(policy_out).write_bytes(state["agent"])
+    return int(state["timesteps"])
+
+
 def _resume(agent_class, state: dict, env: "BalanceEnv", wrapped):
     import io
     import random

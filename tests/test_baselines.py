@@ -5,7 +5,7 @@ import pytest
 from hbc.baselines import evaluate
 from hbc.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
 from hbc.errors import ConfigError
-from hbc.rl import BalanceEnv, SacSettings, controls_of, train_sac
+from hbc.rl import BalanceEnv, SacSettings, controls_of, policy_from_checkpoint, train_sac
 from hbc.trial_setup import prepare
 
 
@@ -72,12 +72,13 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
 
     _killed_after_first_checkpoint(monkeypatch, train)
     assert checkpoint.exists() and not (tmp_path / "resumed.zip").exists()
+    assert 30 <= policy_from_checkpoint(checkpoint, tmp_path / "so_far.zip") < 60  # the agent as it stands
+    agent_class = DynSynSAC if agent == "dynsyn" else SAC
     done = train()
     assert 30 <= done["resumed_at"] < 60 and not checkpoint.exists()
-    agent_class = DynSynSAC if agent == "dynsyn" else SAC
     whole = _policy_parameters(tmp_path / "whole.zip", agent_class)
     resumed = _policy_parameters(tmp_path / "resumed.zip", agent_class)
-    assert whole.keys() == resumed.keys()
+    assert whole.keys() == resumed.keys() == _policy_parameters(tmp_path / "so_far.zip", agent_class).keys()
     for k in whole:
         np.testing.assert_array_equal(resumed[k], whole[k], err_msg=k)
     curve = [line.rsplit(",", 1)[0] for line in (tmp_path / "whole.csv").read_text().splitlines()]
