@@ -4,7 +4,9 @@ every reward is negative and an episode ends at a fall, so falling at once pays 
 
 The environment is the trial's: the same model, seeded start states and cost, gravity and
 contacts as loaded. An episode ends at a fall (a body other than the feet touches the ground,
-or the CoM sinks below half its start height) or after `episode_seconds`. The policy acts every
+or the CoM sinks below half its start height; with `episode_end: unhealthy` already when the
+CoM leaves the feet's support polygon or sinks below `healthy_com_height`) or after
+`episode_seconds`. The policy acts every
 `action_period` seconds and holds its controls in between.
 """
 
@@ -19,6 +21,7 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 
+from . import support
 from .controllers import Controller
 from .cost import state_from_arrays, support_point_positions
 from .impacts import ground_hits
@@ -49,6 +52,17 @@ class SacSettings:
     # 0.11 s (groups built before the root-hold fix; 0.23 s after it) and left SAC at 0.06-0.07 s
     # (docs/status.md)
     action_map: str = "sigmoid"
+    # when an episode ends besides its time limit: `body_touch`, at a body other than the feet
+    # touching the ground or the CoM sinking below half its start height; `unhealthy`, also
+    # when the CoM leaves the feet's support polygon (the hull of every heel and toe point, in
+    # contact or not) or sinks below healthy_com_height × its start height, as Gymnasium's
+    # Humanoid ends an episode when its torso leaves healthy_z_range, so that a fall's costly
+    # stretch (a collapsing body's cost passes the bonus at about 0.96 of its start height)
+    # does not make the shortest episode the best paid (docs/status.md, session 36)
+    episode_end: str = "body_touch"
+    # of the start CoM height; HBC's MyoFullBody trials that stood their pushes kept 0.975 or
+    # more (the push curve's 56 standing trials)
+    healthy_com_height: float = 0.9
 
     @classmethod
     def from_spec(cls, spec: dict | None) -> "SacSettings":
@@ -61,17 +75,20 @@ class SacSettings:
         for k, v in spec.items():
             if k not in known:
                 raise ConfigError(f"unknown config key baselines.sac.{k} (known: {', '.join(sorted(known))})")
-            if k == "action_map":
-                if v not in ACTION_MAPS:
-                    raise ConfigError(f"bad config value baselines.sac.action_map={v!r}: expected one of "
-                                      f"{', '.join(ACTION_MAPS)}")
+            if k in CHOICES:
+                if v not in CHOICES[k]:
+                    raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected one of "
+                                      f"{', '.join(CHOICES[k])}")
                 continue
             zero_ok = k in ("seed", "alive_bonus")  # a bonus of 0: the reward −cost alone
             if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 or (v == 0 and not zero_ok):
                 raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected a "
                                   f"{'non-negative' if zero_ok else 'positive'} number")
+            if k == "healthy_com_height" and v > 1:
+                raise ConfigError(f"bad config value baselines.sac.healthy_com_height={v!r}: expected a share of "
+                                  "the start CoM height, in (0, 1]")
         ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed"}
-        return cls(**{k: v if k == "action_map" else int(v) if k in ints else float(v) for k, v in spec.items()})
+        return cls(**{k: v if k in CHOICES else int(v) if k in ints else float(v) for k, v in spec.items()})
 
 
 def observation(model, data, profile) -> np.ndarray:
@@ -82,13 +99,22 @@ def observation(model, data, profile) -> np.ndarray:
     return np.concatenate([data.qpos[2:], data.qvel, com, data.subtree_linvel[0, :2]]).astype(np.float32)
 
 
-def fallen(model, data, profile, start_com_height: float) -> bool:
+def fallen(model, data, profile, start_com_height: float, settings: SacSettings | None = None,
+           support_points: np.ndarray | None = None) -> bool:
     """A body other than the feet touches the ground, or the CoM has sunk below half its
-    starting height. (The CoM leaving the support polygon is not enough: it often returns,
-    and the first steps stand on one foot while the start posture settles.)"""
+    starting height; with episode_end `unhealthy`, also the CoM below healthy_com_height of
+    its start height or outside the hull of the support points (m, 3), every one whether it
+    touches or not. (The evaluation's live polygon would end nearly every episode at once:
+    the first steps stand on one foot while the start posture settles.)"""
     if not set(ground_hits(model, data)[1].tolist()) <= set(profile.feet):
         return True
-    return data.subtree_com[0, 2] < 0.5 * start_com_height
+    com = data.subtree_com[0]
+    if com[2] < 0.5 * start_com_height:
+        return True
+    if settings is not None and settings.episode_end == "unhealthy":
+        return (com[2] < settings.healthy_com_height * start_com_height
+                or not support.contains(support.convex_hull(support_points[:, :2]), com[:2]))
+    return False
 
 
 class BalanceEnv(gym.Env):
@@ -125,12 +151,14 @@ class BalanceEnv(gym.Env):
         s = state_from_arrays(self.profile, d.xpos[None], d.xmat[None], d.subtree_com[None], d.qpos[None],
                               d.subtree_linvel[None, 0, :2], d.qvel[None])
         reward = self.settings.alive_bonus - float(self.cost(s)[0])
-        terminated = fallen(m, d, self.profile, self.start_height)
+        terminated = fallen(m, d, self.profile, self.start_height, self.settings, s.support_points[0])
         truncated = d.time >= self.settings.episode_seconds
         return obs, reward, terminated, truncated, {}
 
 
 ACTION_MAPS = ("linear", "sigmoid")
+EPISODE_ENDS = ("body_touch", "unhealthy")
+CHOICES = {"action_map": ACTION_MAPS, "episode_end": EPISODE_ENDS}
 
 
 def controls_of(action, action_map: str = "sigmoid") -> np.ndarray:
@@ -268,8 +296,11 @@ def _training_key(setup: TrialSetup, settings: SacSettings, agent: str, groups, 
     import hashlib
     import json
 
+    sac = dataclasses.asdict(settings)
+    if sac["episode_end"] == "body_touch":  # the only end before the setting: its checkpoints still resume
+        del sac["episode_end"], sac["healthy_com_height"]
     what = {"agent": agent, "model": setup.profile.name, "nq": setup.model.nq, "nu": setup.model.nu,
-            "config": setup.config.digest(), "sac": dataclasses.asdict(settings), "groups": groups,
+            "config": setup.config.digest(), "sac": sac, "groups": groups,
             "dynsyn": dataclasses.asdict(dynsyn) if groups is not None and dynsyn is not None else None}
     return hashlib.sha256(json.dumps(what, sort_keys=True, default=str).encode()).hexdigest()
 

@@ -137,6 +137,36 @@ def test_env_rewards_the_alive_bonus_minus_the_cost_and_ends_at_a_fall():
     assert env.step(-env.action_space.high)[1] == pytest.approx(rewards[0] - 30.0)
 
 
+def test_an_unhealthy_end_stops_a_collapse_before_its_costly_stretch():
+    setup = prepare("myofullbody")
+    ends = {}
+    for end in ("body_touch", "unhealthy"):
+        env = BalanceEnv(setup, SacSettings(episode_seconds=3.0, episode_end=end))
+        env.reset(seed=1)
+        rewards, terminated = [], False
+        while not terminated:
+            _, reward, terminated, _, _ = env.step(-env.action_space.high)  # limp
+            rewards.append(reward)
+        ends[end] = (rewards, env.data.subtree_com[0, 2] / env.start_height)
+    (touch, touch_height), (healthy, healthy_height) = ends["body_touch"], ends["unhealthy"]
+    assert healthy == touch[:len(healthy)] and len(healthy) < len(touch) / 2  # the same steps, cut short
+    assert 0.85 < healthy_height < 0.9 and touch_height < 0.6  # ended at the healthy height
+    assert sum(healthy) > -500 > sum(touch)  # a collapse no longer pays better than a slow fall
+
+    from hbc.rl import fallen
+
+    env = BalanceEnv(setup, SacSettings(episode_end="unhealthy"))
+    env.reset(seed=1)
+    from hbc.cost import support_point_positions
+
+    points = support_point_positions(setup.profile, env.data.xpos[None], env.data.xmat[None])[0]
+    assert not fallen(setup.model, env.data, setup.profile, env.start_height, env.settings, points)
+    # the CoM off the feet: the same state judged against the feet 30 cm further forward
+    moved = points + np.array([0.3, 0.0, 0.0])
+    assert fallen(setup.model, env.data, setup.profile, env.start_height, env.settings, moved)
+    assert not fallen(setup.model, env.data, setup.profile, env.start_height, SacSettings(), moved)
+
+
 def test_bad_sac_settings():
     with pytest.raises(ConfigError, match="baselines.sac.epochs"):
         SacSettings.from_spec({"epochs": 3})
@@ -145,6 +175,11 @@ def test_bad_sac_settings():
     assert SacSettings.from_spec({"alive_bonus": 0}).alive_bonus == 0.0
     with pytest.raises(ConfigError, match="baselines.sac.action_map='tanh': expected one of linear, sigmoid"):
         SacSettings.from_spec({"action_map": "tanh"})
+    with pytest.raises(ConfigError, match="baselines.sac.episode_end='fall': expected one of body_touch, unhealthy"):
+        SacSettings.from_spec({"episode_end": "fall"})
+    with pytest.raises(ConfigError, match=r"baselines.sac.healthy_com_height=1.5: .*\(0, 1\]"):
+        SacSettings.from_spec({"healthy_com_height": 1.5})
+    assert SacSettings.from_spec({"episode_end": "unhealthy", "healthy_com_height": 0.8}).healthy_com_height == 0.8
 
 
 def test_the_action_maps():
