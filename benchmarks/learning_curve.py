@@ -6,7 +6,9 @@ python benchmarks/learning_curve.py RUN/snapshots/*.zip RUN/sac.checkpoint --tri
 
 The seeds are the default study's baseline seeds (hbc.study.trial_seed(base_seed, "baseline",
 i)), as in learned_baselines.py, so the rows pair with its final policies' by seed. One row per
-policy and seed, appended to --out as it finishes.
+policy and seed, appended to --out as it finishes. With --training-curves DIR, each checkpoint's
+training curve so far (one row per episode: its decisions, return and seconds) is written there
+as <agent>_<decisions>_training.csv.
 """
 
 import argparse
@@ -49,8 +51,11 @@ def main():
     ap.add_argument("--action-map", default="sigmoid",
                     help="for a checkpoint's policy, which does not record it (a snapshot does)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--training-curves", type=Path, help="a folder for the checkpoints' training curves so far")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    if a.training_curves is not None and not a.training_curves.is_dir():
+        ap.error(f"--training-curves {a.training_curves}: no such folder")
     from hbc.rl import policy_from_checkpoint
     from hbc.study import trial_seed
 
@@ -66,8 +71,11 @@ def main():
                 ap.error(str(e))
             if path.suffix == ".checkpoint":
                 written = Path(tmp) / f"{agent}.zip"
-                decisions = policy_from_checkpoint(path, written)
+                curve = Path(tmp) / f"{agent}_training.csv"
+                decisions = policy_from_checkpoint(path, written, curve if a.training_curves else None)
                 path = written.rename(Path(tmp) / f"{agent}_{decisions:07d}.zip")
+                if a.training_curves:
+                    curve.replace(a.training_curves / f"{agent}_{decisions:07d}_training.csv")
             jobs.append((str(path), agent, decisions))
         with ProcessPoolExecutor(a.jobs) as pool:
             futures = [pool.submit(one, path, agent, decisions, a.model, a.model_path, seed, a.duration, a.action_map)

@@ -186,13 +186,10 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     first episode end after every snapshot_every decisions, so that one training gives what the
     agent reaches at each budget on its way (benchmarks/learning_curve.py). Writing one draws
     no random number: the training goes on as it would without."""
-    import polars as pl
     import torch
     from stable_baselines3 import SAC
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.monitor import Monitor
-
-    from .records import write_dataframe
 
     if snapshots is not None and snapshot_every < 1:
         raise ValueError(f"snapshot_every={snapshot_every}: expected a positive number of decisions")
@@ -272,9 +269,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     agent.learn(total_timesteps=settings.timesteps - agent.num_timesteps, callback=Curve(),
                 reset_num_timesteps=not resumed)
     _save_policy(agent, settings, policy_out)
-    curve = pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64, "return": pl.Float64,
-                                           "seconds": pl.Float64, "wall_s": pl.Float64})
-    write_dataframe(curve_out, curve)
+    _write_curve(curve_out, episodes)
     if checkpoint is not None:
         Path(checkpoint).unlink(missing_ok=True)
     return {"episodes": len(episodes), "wall_s": time.perf_counter() - start,
@@ -349,14 +344,27 @@ def _read_checkpoint(path, key: str, log) -> dict | None:
     return state
 
 
-def policy_from_checkpoint(checkpoint, policy_out) -> int:
-    """Write the agent a checkpoint holds as a policy file; returns its decisions so far. The
+def _write_curve(path, episodes: list) -> None:
+    import polars as pl
+
+    from .records import write_dataframe
+
+    write_dataframe(path, pl.DataFrame(episodes, schema={"episode": pl.Int64, "timesteps": pl.Int64,
+                                                         "return": pl.Float64, "seconds": pl.Float64,
+                                                         "wall_s": pl.Float64}))
+
+
+def policy_from_checkpoint(checkpoint, policy_out, curve_out=None) -> int:
+    """Write the agent a checkpoint holds as a policy file, and with curve_out its training
+    curve so far (train_sac's, one row per episode); returns its decisions so far. The policy
     file does not record its action map (the checkpoint's agent was saved before it was set)."""
     import pickle
 
     with open(checkpoint, "rb") as fh:
         state = pickle.load(fh)
     Path(policy_out).write_bytes(state["agent"])
+    if curve_out is not None:
+        _write_curve(curve_out, state["episodes"])
     return int(state["timesteps"])
 
 

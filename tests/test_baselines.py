@@ -72,7 +72,8 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
 
     _killed_after_first_checkpoint(monkeypatch, train)
     assert checkpoint.exists() and not (tmp_path / "resumed.zip").exists()
-    assert 30 <= policy_from_checkpoint(checkpoint, tmp_path / "so_far.zip") < 60  # the agent as it stands
+    so_far = policy_from_checkpoint(checkpoint, tmp_path / "so_far.zip", tmp_path / "so_far.csv")
+    assert 30 <= so_far < 60  # the agent as it stands
     agent_class = DynSynSAC if agent == "dynsyn" else SAC
     done = train()
     assert 30 <= done["resumed_at"] < 60 and not checkpoint.exists()
@@ -83,6 +84,10 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
         np.testing.assert_array_equal(resumed[k], whole[k], err_msg=k)
     curve = [line.rsplit(",", 1)[0] for line in (tmp_path / "whole.csv").read_text().splitlines()]
     assert [line.rsplit(",", 1)[0] for line in (tmp_path / "resumed.csv").read_text().splitlines()] == curve
+    # the curve so far: the first episodes of the whole run's, up to the checkpoint
+    before = [line.rsplit(",", 1)[0] for line in (tmp_path / "so_far.csv").read_text().splitlines()]
+    assert 1 < len(before) < len(curve) and before == curve[:len(before)]
+    assert int(before[-1].split(",")[1]) == so_far
 
     if agent == "sac":  # a checkpoint of another training (here another budget) is not resumed
         _killed_after_first_checkpoint(monkeypatch, lambda: train("x"))
