@@ -98,7 +98,9 @@ exoskeleton:
 # within `sac.timesteps` decisions (every 10 ms);
 # measured 25-50 ms a step here, so the default budget is a few minutes and far short of
 # learning to stand (config/paper.yaml: 10⁶ steps, 20 trials). DynSyn (hbc/dynsyn.py) is SAC
-# on muscle groups found from random-motion rollouts, with the same budget and reward.
+# on muscle groups found from random-motion rollouts, with the same budget and reward. An
+# episode ends when a body other than the feet touches the ground (`sac.episode_end:
+# body_touch`; `unhealthy` ends it at the CoM leaving the feet, measured and not better).
 baselines:
   controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 2

@@ -58,7 +58,10 @@ class SacSettings:
     # contact or not) or sinks below healthy_com_height × its start height, as Gymnasium's
     # Humanoid ends an episode when its torso leaves healthy_z_range, so that a fall's costly
     # stretch (a collapsing body's cost passes the bonus at about 0.96 of its start height)
-    # does not make the shortest episode the best paid (docs/status.md, session 36)
+    # does not make the shortest episode the best paid. Measured with the paper config's
+    # settings, one training each (docs/status.md, session 36): `unhealthy` stood SAC shorter
+    # at 20,000 and 50,000 decisions and DynSyn shorter at 20,000, longer at 50,000, so the
+    # default stays
     episode_end: str = "body_touch"
     # of the start CoM height; HBC's MyoFullBody trials that stood their pushes kept 0.975 or
     # more (the push curve's 56 standing trials)
