@@ -102,8 +102,7 @@ def observation(model, data, profile) -> np.ndarray:
     return np.concatenate([data.qpos[2:], data.qvel, com, data.subtree_linvel[0, :2]]).astype(np.float32)
 
 
-def fallen(model, data, profile, start_com_height: float, settings: SacSettings | None = None,
-           support_points: np.ndarray | None = None) -> bool:
+def fallen(model, data, profile, start_com_height: float, settings: SacSettings, support_points: np.ndarray) -> bool:
     """A body other than the feet touches the ground, or the CoM has sunk below half its
     starting height; with episode_end `unhealthy`, also the CoM below healthy_com_height of
     its start height or outside the hull of the support points (m, 3), every one whether it
@@ -114,7 +113,7 @@ def fallen(model, data, profile, start_com_height: float, settings: SacSettings 
     com = data.subtree_com[0]
     if com[2] < 0.5 * start_com_height:
         return True
-    if settings is not None and settings.episode_end == "unhealthy":
+    if settings.episode_end == "unhealthy":
         return (com[2] < settings.healthy_com_height * start_com_height
                 or not support.contains(support.convex_hull(support_points[:, :2]), com[:2]))
     return False

@@ -3,9 +3,10 @@ import pyarrow.parquet as pq
 import pytest
 
 from hbc.baselines import evaluate
+from hbc.cost import support_point_positions
 from hbc.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
 from hbc.errors import ConfigError
-from hbc.rl import BalanceEnv, SacSettings, controls_of, policy_from_checkpoint, train_sac
+from hbc.rl import BalanceEnv, SacSettings, controls_of, fallen, policy_from_checkpoint, train_sac
 from hbc.trial_setup import prepare
 
 
@@ -158,12 +159,8 @@ def test_an_unhealthy_end_stops_a_collapse_before_its_costly_stretch():
     assert 0.85 < healthy_height < 0.9 and touch_height < 0.6  # ended at the healthy height
     assert sum(healthy) > -500 > sum(touch)  # a collapse no longer pays better than a slow fall
 
-    from hbc.rl import fallen
-
     env = BalanceEnv(setup, SacSettings(episode_end="unhealthy"))
     env.reset(seed=1)
-    from hbc.cost import support_point_positions
-
     points = support_point_positions(setup.profile, env.data.xpos[None], env.data.xmat[None])[0]
     assert not fallen(setup.model, env.data, setup.profile, env.start_height, env.settings, points)
     # the CoM off the feet: the same state judged against the feet 30 cm further forward
