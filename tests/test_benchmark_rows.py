@@ -35,3 +35,15 @@ def test_a_policy_file_names_its_agent_and_budget():
     assert agent_and_decisions(Path("run/sac.checkpoint")) == ("sac", None)
     with pytest.raises(ValueError, match="not a policy snapshot"):
         agent_and_decisions(Path("run/ppo_0001000.zip"))
+
+
+@pytest.mark.parametrize("flag, value, named", [("--alive-bonus", "-5", "alive_bonus"), ("--seed", "-1", "seed"),
+                                                ("--episode-end", "never", "episode_end")])
+def test_learned_baselines_refuses_bad_settings_before_training(tmp_path, flag, value, named):
+    import subprocess
+
+    out = tmp_path / "run" / "learned.csv"
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "learned_baselines.py"
+    done = subprocess.run([sys.executable, str(script), flag, value, "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 2 and named in done.stderr.strip().splitlines()[-1]
+    assert not out.parent.exists()
