@@ -45,7 +45,8 @@ def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, d
     rows = evaluate(agent, model, model_path, seeds, duration, None, out_dir / f"{agent}.parquet", policy=policy,
                     sac_settings=sac)
     return [{"agent": agent, "action_map": sac.action_map, "episode_end": sac.episode_end,
-             "alive_bonus": sac.alive_bonus, "train_seed": sac.seed, "seed": r["seed"], "outcome": r["outcome"],
+             "alive_bonus": sac.alive_bonus, "train_freq": sac.train_freq, "gradient_steps": sac.gradient_steps,
+             "train_seed": sac.seed, "seed": r["seed"], "outcome": r["outcome"],
              "standing_time": r["standing_time"],
              "timesteps": sac.timesteps, "episodes": done["episodes"], "train_wall_s": round(done["wall_s"], 1),
              "groups_wall_s": round(group_s, 1)} for r in rows]
@@ -61,6 +62,8 @@ def main():
     ap.add_argument("--action-map", default="linear", help="baselines.sac.action_map: linear or sigmoid")
     ap.add_argument("--episode-end", default="body_touch", help="baselines.sac.episode_end: body_touch or unhealthy")
     ap.add_argument("--alive-bonus", type=float, default=30.0, help="baselines.sac.alive_bonus: reward a decision")
+    ap.add_argument("--train-freq", type=int, default=1, help="baselines.sac.train_freq: decisions between updates")
+    ap.add_argument("--gradient-steps", type=int, default=1, help="baselines.sac.gradient_steps: steps an update")
     ap.add_argument("--seed", type=int, default=0, help="baselines.sac.seed: the training seed")
     ap.add_argument("--dynsyn", default="{}", help="baselines.dynsyn settings as JSON")
     ap.add_argument("--trials", type=int, default=4)
@@ -79,7 +82,7 @@ def main():
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
     sac = {"timesteps": a.timesteps, "learning_starts": a.learning_starts, "episode_seconds": a.episode_seconds,
            "action_map": a.action_map, "episode_end": a.episode_end, "seed": a.seed,
-           "alive_bonus": a.alive_bonus}
+           "alive_bonus": a.alive_bonus, "train_freq": a.train_freq, "gradient_steps": a.gradient_steps}
     from hbc.errors import ConfigError
     from hbc.rl import SacSettings
 

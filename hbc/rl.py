@@ -39,6 +39,13 @@ class SacSettings:
     buffer_size: int = 100_000
     batch_size: int = 256
     learning_rate: float = 3e-4
+    # gradient steps after every train_freq decisions (after learning_starts); 1 and 1 is
+    # stable-baselines3's default, one step a decision. DynSyn's full-body configurations (its
+    # public code, which the paper's RL training used) take 4 steps per step of 80 parallel
+    # environments, 1 per 20 decisions: train_freq 80, gradient_steps 4 here, with one
+    # environment. A gradient step costs about 40 ms on a core, a decision's physics about 7
+    train_freq: int = 1
+    gradient_steps: int = 1
     seed: int = 0
     # per decision while the episode lasts; above almost every standing step's cost: in the
     # 40-pair study's 100 standing MyoFullBody trials under HBC the cost of a frame after 0.5 s
@@ -90,7 +97,10 @@ class SacSettings:
             if k == "healthy_com_height" and v > 1:
                 raise ConfigError(f"bad config value baselines.sac.healthy_com_height={v!r}: expected a share of "
                                   "the start CoM height, in (0, 1]")
-        ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed"}
+        ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed", "train_freq", "gradient_steps"}
+        for k in ints & spec.keys():
+            if spec[k] != int(spec[k]):
+                raise ConfigError(f"bad config value baselines.sac.{k}={spec[k]!r}: expected a whole number")
         return cls(**{k: v if k in CHOICES else int(v) if k in ints else float(v) for k, v in spec.items()})
 
 
@@ -177,15 +187,15 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     """Train within the budget; write the policy (.zip) and the training curve (one row per
     episode). With muscle groups: DynSyn (hbc/dynsyn.py) with dynsyn's DynSynSettings.
 
-    checkpoint: a file where the training is saved, at the first episode end after every
-    checkpoint_every decisions: the agent, its replay buffer and every random stream (the
+    checkpoint: a file where the training is saved, at the first rollout start (every
+    train_freq decisions) after an episode end after every checkpoint_every decisions: the agent, its replay buffer and every random stream (the
     environment's start states, the physics state, torch's, numpy's and the action space's).
     A training started with a checkpoint of the same training (model, settings, groups) goes
     on from it, and ends with the policy an uninterrupted run would give; a checkpoint of
     another training is replaced. It is removed once the policy is written.
 
     snapshots: a folder where the policy is also written, as `<agent>_<decisions>.zip`, at the
-    first episode end after every snapshot_every decisions, so that one training gives what the
+    same points after every snapshot_every decisions, so that one training gives what the
     agent reaches at each budget on its way (benchmarks/learning_curve.py). Writing one draws
     no random number: the training goes on as it would without."""
     import torch
@@ -216,18 +226,22 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     class Curve(BaseCallback):
         def __init__(self):
             super().__init__()
-            self.ret, self.len, self.last = 0.0, 0, 0.0
+            # the episode a checkpoint was taken in, so far (with train_freq > 1 a rollout, and
+            # so a checkpoint, can start inside an episode)
+            self.ret, self.len = resumed.get("episode_so_far", (0.0, 0)) if resumed else (0.0, 0)
+            self.last = 0.0
             self.saved_at = agent.num_timesteps
             self.snapshot_index = agent.num_timesteps // snapshot_every
             self.episode_ended = False
 
         def _on_rollout_start(self) -> None:
-            # between decisions, after the last one's gradient step: the state a resumed run
-            # starts from; only at an episode end, so no episode is cut in two
+            # between decisions, after the last rollout's gradient steps: the state a resumed
+            # run starts from; only at the first rollout start after an episode end
             if (checkpoint is not None and self.episode_ended
                     and agent.num_timesteps - self.saved_at >= checkpoint_every
                     and agent.num_timesteps < settings.timesteps):
-                _write_checkpoint(checkpoint, key, agent, env, episodes, time.perf_counter() - start)
+                _write_checkpoint(checkpoint, key, agent, env, episodes, time.perf_counter() - start,
+                                  (self.ret, self.len))
                 self.saved_at = agent.num_timesteps
                 log.write(f"{agent_name} checkpoint at {agent.num_timesteps} steps: {checkpoint}\n")
             if (snapshots is not None and self.episode_ended
@@ -262,6 +276,7 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     else:
         common = dict(learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
                       learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
+                      train_freq=settings.train_freq, gradient_steps=settings.gradient_steps,
                       device="cpu", verbose=0)
         if groups is not None:
             extra["policy_kwargs"] = {"groups": groups, "weight_log_std": dynsyn.weight_log_std}
@@ -296,13 +311,16 @@ def _training_key(setup: TrialSetup, settings: SacSettings, agent: str, groups, 
     sac = dataclasses.asdict(settings)
     if sac["episode_end"] == "body_touch":  # the only end before the setting: its checkpoints still resume
         del sac["episode_end"], sac["healthy_com_height"]
+    if sac["train_freq"] == sac["gradient_steps"] == 1:  # likewise, from before these settings
+        del sac["train_freq"], sac["gradient_steps"]
     what = {"agent": agent, "model": setup.profile.name, "nq": setup.model.nq, "nu": setup.model.nu,
             "config": setup.config.digest(), "sac": sac, "groups": groups,
             "dynsyn": dataclasses.asdict(dynsyn) if groups is not None and dynsyn is not None else None}
     return hashlib.sha256(json.dumps(what, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def _write_checkpoint(path, key: str, agent, env: "BalanceEnv", episodes: list, wall_s: float) -> None:
+def _write_checkpoint(path, key: str, agent, env: "BalanceEnv", episodes: list, wall_s: float,
+                      episode_so_far=(0.0, 0)) -> None:
     import io
     import pickle
     import random
@@ -317,7 +335,7 @@ def _write_checkpoint(path, key: str, agent, env: "BalanceEnv", episodes: list, 
     mujoco.mj_getState(env.model, env.data, physics, mujoco.mjtState.mjSTATE_INTEGRATION)
     state = {"key": key, "timesteps": agent.num_timesteps, "agent": zipped.getvalue(),
              "replay_buffer": agent.replay_buffer, "last_obs": agent._last_obs, "episodes": list(episodes),
-             "wall_s": wall_s, "physics": physics, "start_height": env.start_height,
+             "wall_s": wall_s, "episode_so_far": episode_so_far, "physics": physics, "start_height": env.start_height,
              "env_rng": env.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
              "numpy_rng": np.random.get_state(), "python_rng": random.getstate(),
              "action_space_rng": agent.action_space.np_random.bit_generator.state}

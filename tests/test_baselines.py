@@ -50,14 +50,17 @@ def _killed_after_first_checkpoint(monkeypatch, train):
     monkeypatch.setattr(rl, "_write_checkpoint", write)
 
 
-@pytest.mark.parametrize("agent", ["sac", "dynsyn"])
-def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_policy(tmp_path, monkeypatch, agent):
+# train_freq 4: a rollout, and so a checkpoint, starts inside one of the 5-decision episodes
+@pytest.mark.parametrize("agent, train_freq", [("sac", 1), ("dynsyn", 1), ("sac", 4)])
+def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_policy(tmp_path, monkeypatch, agent,
+                                                                                     train_freq):
     from stable_baselines3 import SAC
 
     from hbc.dynsyn_policy import DynSynSAC
 
     setup = prepare("myofullbody")
-    settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
+    settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05,
+                           train_freq=train_freq, gradient_steps=2 if train_freq > 1 else 1)
     options = {}
     if agent == "dynsyn":  # its weights start acting at 50 % of the budget, after the checkpoint
         build_groups(setup, DynSynSettings(seconds=0.5), tmp_path / "groups.json")
@@ -88,9 +91,12 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
     # the curve so far: the first episodes of the whole run's, up to the checkpoint
     before = [line.rsplit(",", 1)[0] for line in (tmp_path / "so_far.csv").read_text().splitlines()]
     assert 1 < len(before) < len(curve) and before == curve[:len(before)]
-    assert int(before[-1].split(",")[1]) == so_far
+    last_end = int(before[-1].split(",")[1])
+    assert last_end == so_far if train_freq == 1 else 0 <= so_far - last_end < 5
+    if train_freq > 1:
+        assert so_far % train_freq == 0 and so_far != last_end  # inside an episode, as meant
 
-    if agent == "sac":  # a checkpoint of another training (here another budget) is not resumed
+    if agent == "sac" and train_freq == 1:  # a checkpoint of another training (here another budget) is not resumed
         _killed_after_first_checkpoint(monkeypatch, lambda: train("x"))
         other = SacSettings(timesteps=40, learning_starts=20, batch_size=16, episode_seconds=0.05)
         assert train("o", other)["resumed_at"] is None and not checkpoint.exists()
@@ -182,6 +188,12 @@ def test_bad_sac_settings():
     with pytest.raises(ConfigError, match=r"baselines.sac.healthy_com_height=1.5: .*\(0, 1\]"):
         SacSettings.from_spec({"healthy_com_height": 1.5})
     assert SacSettings.from_spec({"episode_end": "unhealthy", "healthy_com_height": 0.8}).healthy_com_height == 0.8
+    with pytest.raises(ConfigError, match="baselines.sac.train_freq=0: expected a positive number"):
+        SacSettings.from_spec({"train_freq": 0})
+    with pytest.raises(ConfigError, match="baselines.sac.gradient_steps=1.5: expected a whole number"):
+        SacSettings.from_spec({"gradient_steps": 1.5})
+    dynsyn_ratio = SacSettings.from_spec({"train_freq": 80, "gradient_steps": 4.0})
+    assert (dynsyn_ratio.train_freq, dynsyn_ratio.gradient_steps) == (80, 4) and type(dynsyn_ratio.gradient_steps) is int
 
 
 def test_the_action_maps():

@@ -38,7 +38,8 @@ def test_a_policy_file_names_its_agent_and_budget():
 
 
 @pytest.mark.parametrize("flag, value, named", [("--alive-bonus", "-5", "alive_bonus"), ("--seed", "-1", "seed"),
-                                                ("--episode-end", "never", "episode_end")])
+                                                ("--episode-end", "never", "episode_end"),
+                                                ("--train-freq", "0", "train_freq")])
 def test_learned_baselines_refuses_bad_settings_before_training(tmp_path, flag, value, named):
     import subprocess
 
