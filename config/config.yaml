@@ -100,7 +100,10 @@ exoskeleton:
 # learning to stand (config/paper.yaml: 10⁶ steps, 20 trials). DynSyn (hbc/dynsyn.py) is SAC
 # on muscle groups found from random-motion rollouts, with the same budget and reward. An
 # episode ends when a body other than the feet touches the ground (`sac.episode_end:
-# body_touch`; `unhealthy` ends it at the CoM leaving the feet, measured and not better).
+# body_touch`; `unhealthy` ends it at the CoM leaving the feet, measured and not better, also
+# with a bonus of 100 over 8 training seeds). One gradient step a decision (`sac.train_freq`,
+# `sac.gradient_steps`: 1, 1); DynSyn's 4 per 80 trains 3x faster and, at this budget, stood
+# longer on 7 and 6 of 8 training seeds, not resolved (docs/status.md, session 37).
 baselines:
   controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 2
