@@ -80,7 +80,7 @@ baselines:
   trials: 20
   duration: 60.0
   # DynSyn's update ratio (4 gradient steps per 80 decisions, its public full-body
-  # configuration; the paper trained with DynSyn's code): about 10 ms a decision here
+  # configuration; the paper trained with DynSyn's code): about 13 ms a decision here
   # instead of 50 at stable-baselines3's 1 a decision (docs/status.md, session 37)
   sac: {timesteps: 1000000, episode_seconds: 10.0, learning_starts: 10000, seed: 0,  # DynSyn's budget too
         train_freq: 80, gradient_steps: 4}
