@@ -43,7 +43,7 @@ class SacSettings:
     # stable-baselines3's default, one step a decision. DynSyn's full-body configurations (its
     # public code, which the paper's RL training used) take 4 steps per step of 80 parallel
     # environments, 1 per 20 decisions: train_freq 80, gradient_steps 4 here, with one
-    # environment. A gradient step costs about 40 ms on a core, a decision's physics about 7
+    # environment. A gradient step costs about 40 ms on a core, a decision's physics about 7 ms
     train_freq: int = 1
     gradient_steps: int = 1
     seed: int = 0
@@ -188,9 +188,10 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     """Train within the budget; write the policy (.zip) and the training curve (one row per
     episode). With muscle groups: DynSyn (hbc/dynsyn.py) with dynsyn's DynSynSettings.
 
-    checkpoint: a file where the training is saved, at the first rollout start (every
-    train_freq decisions) after an episode end after every checkpoint_every decisions: the agent, its replay buffer and every random stream (the
-    environment's start states, the physics state, torch's, numpy's and the action space's).
+    checkpoint: a file where the training is saved every checkpoint_every decisions, at the
+    next rollout start (every train_freq decisions) after an episode end: the agent, its
+    replay buffer, the episode so far and every random stream (the environment's start
+    states, the physics state, torch's, numpy's and the action space's).
     A training started with a checkpoint of the same training (model, settings, groups) goes
     on from it, and ends with the policy an uninterrupted run would give; a checkpoint of
     another training is replaced. It is removed once the policy is written.
