@@ -61,10 +61,11 @@ def main():
     ap.add_argument("--episode-seconds", type=float, default=5.0)
     ap.add_argument("--action-map", default="linear", help="baselines.sac.action_map: linear or sigmoid")
     ap.add_argument("--episode-end", default="body_touch", help="baselines.sac.episode_end: body_touch or unhealthy")
-    ap.add_argument("--alive-bonus", type=float, default=30.0, help="baselines.sac.alive_bonus: reward a decision")
-    ap.add_argument("--train-freq", type=int, default=1, help="baselines.sac.train_freq: decisions between updates")
-    ap.add_argument("--gradient-steps", type=int, default=1, help="baselines.sac.gradient_steps: steps an update")
-    ap.add_argument("--seed", type=int, default=0, help="baselines.sac.seed: the training seed")
+    # without these, SacSettings' defaults
+    ap.add_argument("--alive-bonus", type=float, help="baselines.sac.alive_bonus: reward a decision")
+    ap.add_argument("--train-freq", type=int, help="baselines.sac.train_freq: decisions between updates")
+    ap.add_argument("--gradient-steps", type=int, help="baselines.sac.gradient_steps: steps an update")
+    ap.add_argument("--seed", type=int, help="baselines.sac.seed: the training seed")
     ap.add_argument("--dynsyn", default="{}", help="baselines.dynsyn settings as JSON")
     ap.add_argument("--trials", type=int, default=4)
     ap.add_argument("--duration", type=float, default=10.0)
@@ -81,8 +82,9 @@ def main():
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
     sac = {"timesteps": a.timesteps, "learning_starts": a.learning_starts, "episode_seconds": a.episode_seconds,
-           "action_map": a.action_map, "episode_end": a.episode_end, "seed": a.seed,
-           "alive_bonus": a.alive_bonus, "train_freq": a.train_freq, "gradient_steps": a.gradient_steps}
+           "action_map": a.action_map, "episode_end": a.episode_end}
+    sac |= {k: v for k, v in [("seed", a.seed), ("alive_bonus", a.alive_bonus), ("train_freq", a.train_freq),
+                              ("gradient_steps", a.gradient_steps)] if v is not None}
     from hbc.errors import ConfigError
     from hbc.rl import SacSettings
 
