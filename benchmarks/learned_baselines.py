@@ -46,6 +46,8 @@ def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, d
                     sac_settings=sac)
     return [{"agent": agent, "action_map": sac.action_map, "episode_end": sac.episode_end,
              "alive_bonus": sac.alive_bonus, "train_freq": sac.train_freq, "gradient_steps": sac.gradient_steps,
+             "learning_rate": sac.learning_rate, "learning_rate_schedule": sac.learning_rate_schedule,
+             "net_arch": "x".join(map(str, sac.net_arch)), "normalize_observations": sac.normalize_observations,
              "train_seed": sac.seed, "seed": r["seed"], "outcome": r["outcome"],
              "standing_time": r["standing_time"],
              "timesteps": sac.timesteps, "episodes": done["episodes"], "train_wall_s": round(done["wall_s"], 1),
@@ -59,13 +61,18 @@ def main():
     ap.add_argument("--timesteps", type=int, default=4000)
     ap.add_argument("--learning-starts", type=int, default=1000)
     ap.add_argument("--episode-seconds", type=float, default=5.0)
-    ap.add_argument("--action-map", default="linear", help="baselines.sac.action_map: linear or sigmoid")
-    ap.add_argument("--episode-end", default="body_touch", help="baselines.sac.episode_end: body_touch or unhealthy")
     # without these, SacSettings' defaults
+    ap.add_argument("--action-map", help="baselines.sac.action_map: linear or sigmoid")
+    ap.add_argument("--episode-end", help="baselines.sac.episode_end: body_touch or unhealthy")
     ap.add_argument("--alive-bonus", type=float, help="baselines.sac.alive_bonus: reward a decision")
     ap.add_argument("--train-freq", type=int, help="baselines.sac.train_freq: decisions between updates")
     ap.add_argument("--gradient-steps", type=int, help="baselines.sac.gradient_steps: steps an update")
     ap.add_argument("--seed", type=int, help="baselines.sac.seed: the training seed")
+    ap.add_argument("--learning-rate", type=float, help="baselines.sac.learning_rate")
+    ap.add_argument("--learning-rate-schedule", help="baselines.sac.learning_rate_schedule: constant or linear")
+    ap.add_argument("--net-arch", type=int, nargs="+", help="baselines.sac.net_arch: hidden layer widths")
+    ap.add_argument("--normalize-observations", action=argparse.BooleanOptionalAction,
+                    help="baselines.sac.normalize_observations")
     ap.add_argument("--dynsyn", default="{}", help="baselines.dynsyn settings as JSON")
     ap.add_argument("--trials", type=int, default=4)
     ap.add_argument("--duration", type=float, default=10.0)
@@ -81,10 +88,12 @@ def main():
     from hbc.study import trial_seed
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
-    sac = {"timesteps": a.timesteps, "learning_starts": a.learning_starts, "episode_seconds": a.episode_seconds,
-           "action_map": a.action_map, "episode_end": a.episode_end}
-    sac |= {k: v for k, v in [("seed", a.seed), ("alive_bonus", a.alive_bonus), ("train_freq", a.train_freq),
-                              ("gradient_steps", a.gradient_steps)] if v is not None}
+    sac = {"timesteps": a.timesteps, "learning_starts": a.learning_starts, "episode_seconds": a.episode_seconds}
+    sac |= {k: v for k, v in [("action_map", a.action_map), ("episode_end", a.episode_end), ("seed", a.seed),
+                              ("alive_bonus", a.alive_bonus), ("train_freq", a.train_freq),
+                              ("gradient_steps", a.gradient_steps), ("learning_rate", a.learning_rate),
+                              ("learning_rate_schedule", a.learning_rate_schedule), ("net_arch", a.net_arch),
+                              ("normalize_observations", a.normalize_observations)] if v is not None}
     from hbc.errors import ConfigError
     from hbc.rl import SacSettings
 

@@ -74,6 +74,14 @@ class SacSettings:
     # of the start CoM height; HBC's MyoFullBody trials that stood their pushes kept 0.975 or
     # more (the push curve's 56 standing trials)
     healthy_com_height: float = 0.9
+    # DynSyn's full-body configurations, for its SAC and DynSyn agents alike, train with a
+    # learning rate falling linearly to 0 over the budget from 1e-3, networks of [512, 300] and
+    # observations normalised by their running mean and spread, clipped at ±10
+    # (stable-baselines3's VecNormalize). Here by default stable-baselines3's: a constant rate,
+    # [256, 256], raw observations
+    learning_rate_schedule: str = "constant"  # or `linear`: learning_rate × the budget's share left
+    net_arch: tuple[int, ...] = (256, 256)  # hidden layers of the actor and of each critic
+    normalize_observations: bool = False
 
     @classmethod
     def from_spec(cls, spec: dict | None) -> "SacSettings":
@@ -91,6 +99,16 @@ class SacSettings:
                     raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected one of "
                                       f"{', '.join(CHOICES[k])}")
                 continue
+            if k == "normalize_observations":
+                if not isinstance(v, bool):
+                    raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected true or false")
+                continue
+            if k == "net_arch":
+                if (not isinstance(v, (list, tuple)) or not v
+                        or not all(isinstance(n, int) and not isinstance(n, bool) and n > 0 for n in v)):
+                    raise ConfigError(f"bad config value baselines.sac.net_arch={v!r}: expected a list of "
+                                      "layer widths, positive whole numbers")
+                continue
             zero_ok = k in ("seed", "alive_bonus")  # a bonus of 0: the reward −cost alone
             if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0 or (v == 0 and not zero_ok):
                 raise ConfigError(f"bad config value baselines.sac.{k}={v!r}: expected a "
@@ -102,7 +120,9 @@ class SacSettings:
         for k in ints & spec.keys():
             if spec[k] != int(spec[k]):
                 raise ConfigError(f"bad config value baselines.sac.{k}={spec[k]!r}: expected a whole number")
-        return cls(**{k: v if k in CHOICES else int(v) if k in ints else float(v) for k, v in spec.items()})
+        as_is = set(CHOICES) | {"normalize_observations"}
+        return cls(**{k: v if k in as_is else tuple(v) if k == "net_arch" else int(v) if k in ints else float(v)
+                      for k, v in spec.items()})
 
 
 def observation(model, data, profile) -> np.ndarray:
@@ -171,7 +191,8 @@ class BalanceEnv(gym.Env):
 
 ACTION_MAPS = ("linear", "sigmoid")
 EPISODE_ENDS = ("body_touch", "unhealthy")
-CHOICES = {"action_map": ACTION_MAPS, "episode_end": EPISODE_ENDS}
+LEARNING_RATE_SCHEDULES = ("constant", "linear")
+CHOICES = {"action_map": ACTION_MAPS, "episode_end": EPISODE_ENDS, "learning_rate_schedule": LEARNING_RATE_SCHEDULES}
 
 
 def controls_of(action, action_map: str = "sigmoid") -> np.ndarray:
@@ -210,6 +231,11 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
     torch.set_num_threads(1)
     env = BalanceEnv(setup, settings)
     wrapped = Monitor(env)  # what stable-baselines3 would wrap it in; a resumed run resets it
+    if settings.normalize_observations:
+        from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+        monitored = wrapped
+        wrapped = VecNormalize(DummyVecEnv([lambda: monitored]), norm_obs=True, norm_reward=False)
     agent_name = "sac" if groups is None else "dynsyn"
     if groups is None:
         agent_class, extra = SAC, {}
@@ -276,15 +302,20 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
         agent = _resume(agent_class, resumed, env, wrapped)
         log.write(f"{agent_name}: resumed from {checkpoint} at {agent.num_timesteps} steps\n")
     else:
-        common = dict(learning_rate=settings.learning_rate, buffer_size=settings.buffer_size,
+        from stable_baselines3.common.utils import LinearSchedule
+
+        rate = settings.learning_rate
+        common = dict(learning_rate=LinearSchedule(rate, 0.0, 1.0) if settings.learning_rate_schedule == "linear"
+                      else rate, buffer_size=settings.buffer_size,
                       learning_starts=settings.learning_starts, batch_size=settings.batch_size, seed=settings.seed,
                       train_freq=settings.train_freq, gradient_steps=settings.gradient_steps,
                       device="cpu", verbose=0)
+        policy_kwargs = {"net_arch": list(settings.net_arch)}
         if groups is not None:
-            extra["policy_kwargs"] = {"groups": groups, "weight_log_std": dynsyn.weight_log_std}
-            agent = agent_class(DynSynPolicy, wrapped, **extra, **common)
+            policy_kwargs |= {"groups": groups, "weight_log_std": dynsyn.weight_log_std}
+            agent = agent_class(DynSynPolicy, wrapped, policy_kwargs=policy_kwargs, **extra, **common)
         else:
-            agent = agent_class("MlpPolicy", wrapped, **common)
+            agent = agent_class("MlpPolicy", wrapped, policy_kwargs=policy_kwargs, **common)
     agent.learn(total_timesteps=settings.timesteps - agent.num_timesteps, callback=Curve(),
                 reset_num_timesteps=not resumed)
     _save_policy(agent, settings, policy_out)
@@ -298,10 +329,24 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
 def _save_policy(agent, settings: SacSettings, path) -> None:
     from .records import atomic_write
 
-    # saved with the policy (stable-baselines3 keeps an agent's plain attributes), so that an
-    # evaluation decodes its actions the way they were learned
-    agent.hbc_action_map, agent.hbc_action_period = settings.action_map, settings.action_period
+    _stamp(agent, settings)
     atomic_write(path, lambda tmp: agent.save(Path(tmp).with_suffix(".zip")) or Path(tmp).with_suffix(".zip").replace(tmp))
+
+
+def _stamp(agent, settings: SacSettings) -> None:
+    """What an evaluation needs besides the networks, as the agent's attributes (saved with it:
+    stable-baselines3 keeps an agent's plain attributes): how it saw its observations and
+    decoded its actions."""
+    agent.hbc_action_map, agent.hbc_action_period = settings.action_map, settings.action_period
+    normalizer = agent.get_vec_normalize_env()
+    if normalizer is not None:
+        agent.hbc_observation_normalizer = {"mean": normalizer.obs_rms.mean.tolist(),
+                                            "var": normalizer.obs_rms.var.tolist(),
+                                            "epsilon": normalizer.epsilon, "clip": normalizer.clip_obs}
+
+
+BEFORE_SETTINGS = {"episode_end": "body_touch", "train_freq": 1, "gradient_steps": 1,
+                   "learning_rate_schedule": "constant", "net_arch": (256, 256), "normalize_observations": False}
 
 
 def _training_key(setup: TrialSetup, settings: SacSettings, agent: str, groups, dynsyn) -> str:
@@ -311,10 +356,13 @@ def _training_key(setup: TrialSetup, settings: SacSettings, agent: str, groups, 
     import json
 
     sac = dataclasses.asdict(settings)
-    if sac["episode_end"] == "body_touch":  # the only end before the setting: its checkpoints still resume
-        del sac["episode_end"], sac["healthy_com_height"]
-    if sac["train_freq"] == sac["gradient_steps"] == 1:  # likewise, from before these settings
-        del sac["train_freq"], sac["gradient_steps"]
+    if sac["episode_end"] == "body_touch":
+        del sac["healthy_com_height"]  # used by the other end only
+    # settings added after trainings had checkpoints, at the value every training had before:
+    # left out there, so those checkpoints still resume
+    for k, before in BEFORE_SETTINGS.items():
+        if sac[k] == before:
+            del sac[k]
     what = {"agent": agent, "model": setup.profile.name, "nq": setup.model.nq, "nu": setup.model.nu,
             "config": setup.config.digest(), "sac": sac, "groups": groups,
             "dynsyn": dataclasses.asdict(dynsyn) if groups is not None and dynsyn is not None else None}
@@ -332,6 +380,7 @@ def _write_checkpoint(path, key: str, agent, env: "BalanceEnv", episodes: list, 
     from .records import atomic_write
 
     zipped = io.BytesIO()
+    _stamp(agent, env.settings)
     agent.save(zipped)
     physics = np.empty(mujoco.mj_stateSize(env.model, mujoco.mjtState.mjSTATE_INTEGRATION))
     mujoco.mj_getState(env.model, env.data, physics, mujoco.mjtState.mjSTATE_INTEGRATION)
@@ -341,6 +390,9 @@ def _write_checkpoint(path, key: str, agent, env: "BalanceEnv", episodes: list, 
              "env_rng": env.rng.bit_generator.state, "torch_rng": torch.get_rng_state(),
              "numpy_rng": np.random.get_state(), "python_rng": random.getstate(),
              "action_space_rng": agent.action_space.np_random.bit_generator.state}
+    normalizer = agent.get_vec_normalize_env()
+    if normalizer is not None:
+        state |= {"obs_rms": normalizer.obs_rms, "last_original_obs": agent._last_original_obs}
 
     def write(tmp):
         with open(tmp, "wb") as fh:
@@ -378,8 +430,7 @@ def _write_curve(path, episodes: list) -> None:
 
 def policy_from_checkpoint(checkpoint, policy_out, curve_out=None) -> int:
     """Write the agent a checkpoint holds as a policy file, and with curve_out its training
-    curve so far (train_sac's, one row per episode); returns its decisions so far. The policy
-    file does not record its action map (the checkpoint's agent was saved before it was set)."""
+    curve so far (train_sac's, one row per episode); returns its decisions so far."""
     import pickle
 
     with open(checkpoint, "rb") as fh:
@@ -403,6 +454,9 @@ def _resume(agent_class, state: dict, env: "BalanceEnv", wrapped):
     # loading re-seeds every stream and discards the last observation; put back the ones the
     # checkpoint was taken with, so the run goes on as if it had not stopped
     agent._last_obs = state["last_obs"]
+    if "obs_rms" in state:  # the observations' running mean and spread, before that reset
+        wrapped.obs_rms = state["obs_rms"]
+        agent._last_original_obs = state["last_original_obs"]
     torch.set_rng_state(state["torch_rng"])
     np.random.set_state(state["numpy_rng"])
     random.setstate(state["python_rng"])
@@ -432,6 +486,7 @@ class SacController(Controller):
         self.muscles = muscle_actuators(setup.model)
         self.period = float(getattr(self.agent, "hbc_action_period", settings.action_period))
         self.action_map = getattr(self.agent, "hbc_action_map", settings.action_map)
+        self.normalizer = getattr(self.agent, "hbc_observation_normalizer", None)
 
     def reset(self, data, rng):
         self.next_time = -np.inf
@@ -439,7 +494,12 @@ class SacController(Controller):
 
     def step(self, data):
         if data.time >= self.next_time - 1e-9:
-            action, _ = self.agent.predict(observation(self.model, data, self.profile), deterministic=True)
+            obs = observation(self.model, data, self.profile)
+            if self.normalizer is not None:  # as VecNormalize did in training
+                n = self.normalizer
+                obs = np.clip((obs - np.asarray(n["mean"])) / np.sqrt(np.asarray(n["var"]) + n["epsilon"]),
+                              -n["clip"], n["clip"]).astype(np.float32)
+            action, _ = self.agent.predict(obs, deterministic=True)
             self.u = controls_of(action, self.action_map)
             self.next_time = data.time + self.period
         data.ctrl[self.muscles] = self.u

@@ -6,7 +6,7 @@ from hbc.baselines import evaluate
 from hbc.cost import support_point_positions
 from hbc.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
 from hbc.errors import ConfigError
-from hbc.rl import BalanceEnv, SacSettings, controls_of, fallen, policy_from_checkpoint, train_sac
+from hbc.rl import BalanceEnv, SacController, SacSettings, controls_of, fallen, policy_from_checkpoint, train_sac
 from hbc.trial_setup import prepare
 
 
@@ -50,17 +50,24 @@ def _killed_after_first_checkpoint(monkeypatch, train):
     monkeypatch.setattr(rl, "_write_checkpoint", write)
 
 
+# DynSyn's configuration: its learning-rate schedule, its normalised observations (whose running
+# statistics a checkpoint must carry) and networks of another size
+DYNSYN_CONFIGURATION = {"learning_rate_schedule": "linear", "normalize_observations": True, "net_arch": (32, 16)}
+
+
 # train_freq 4: a rollout, and so a checkpoint, starts inside one of the 5-decision episodes
-@pytest.mark.parametrize("agent, train_freq", [("sac", 1), ("dynsyn", 1), ("sac", 4)])
+@pytest.mark.parametrize("agent, train_freq, configuration", [("sac", 1, {}), ("dynsyn", 1, {}), ("sac", 4, {}),
+                                                              ("sac", 4, DYNSYN_CONFIGURATION)],
+                         ids=["sac", "dynsyn", "sac-train_freq-4", "sac-dynsyn-configuration"])
 def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_policy(tmp_path, monkeypatch, agent,
-                                                                                     train_freq):
+                                                                                     train_freq, configuration):
     from stable_baselines3 import SAC
 
     from hbc.dynsyn_policy import DynSynSAC
 
     setup = prepare("myofullbody")
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05,
-                           train_freq=train_freq, gradient_steps=2 if train_freq > 1 else 1)
+                           train_freq=train_freq, gradient_steps=2 if train_freq > 1 else 1, **configuration)
     options = {}
     if agent == "dynsyn":  # its weights start acting at 50 % of the budget, after the checkpoint
         build_groups(setup, DynSynSettings(seconds=0.5), tmp_path / "groups.json")
@@ -96,6 +103,9 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
     if train_freq > 1:
         assert so_far % train_freq == 0 and so_far != last_end  # inside an episode, as meant
 
+    if configuration:  # the policy a checkpoint holds sees its observations as it learned them
+        assert SacController(setup, tmp_path / "so_far.zip").normalizer is not None
+
     if agent == "sac" and train_freq == 1:  # a checkpoint of another training (here another budget) is not resumed
         _killed_after_first_checkpoint(monkeypatch, lambda: train("x"))
         other = SacSettings(timesteps=40, learning_starts=20, batch_size=16, episode_seconds=0.05)
@@ -104,8 +114,6 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
 
 def test_snapshots_on_the_way_leave_the_training_as_it_was(tmp_path):
     from stable_baselines3 import SAC
-
-    from hbc.rl import SacController
 
     setup = prepare("myofullbody")
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
@@ -122,14 +130,52 @@ def test_snapshots_on_the_way_leave_the_training_as_it_was(tmp_path):
 
 
 def test_a_policy_is_evaluated_with_the_action_map_it_learned_under(tmp_path):
-    from hbc.rl import SacController
-
     setup = prepare("myofullbody")
     learned = SacSettings(timesteps=30, learning_starts=20, batch_size=16, episode_seconds=0.05,
                           action_map="linear", action_period=0.02)
     train_sac(setup, learned, tmp_path / "sac.zip", tmp_path / "curve.csv")
     controller = SacController(setup, tmp_path / "sac.zip", SacSettings())  # the defaults: sigmoid, 0.01 s
     assert controller.action_map == "linear" and controller.period == 0.02
+
+
+def test_dynsyn_configuration_reaches_the_agent_and_its_evaluation(tmp_path):
+    import mujoco
+    import torch
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from hbc.rl import observation
+    from hbc.trial import seeded_start
+
+    setup = prepare("myofullbody")
+    settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05,
+                           **DYNSYN_CONFIGURATION)
+    train_sac(setup, settings, tmp_path / "sac.zip", tmp_path / "curve.csv")
+    agent = SAC.load(tmp_path / "sac.zip", device="cpu")
+    widths = lambda net: [m.out_features for m in net if isinstance(m, torch.nn.Linear)]
+    assert widths(agent.policy.actor.latent_pi) == [32, 16]
+    assert widths(agent.policy.critic.qf0) == [32, 16, 1]
+    # the rate falls linearly to 0 over the budget: near its end, a tenth of the start's or less
+    assert agent.lr_schedule(1.0) == pytest.approx(3e-4) and agent.lr_schedule(0.0) == 0.0
+    assert agent.actor.optimizer.param_groups[0]["lr"] <= 3e-5
+
+    # the evaluation normalises an observation with the training's last statistics, as VecNormalize does
+    controller = SacController(setup, tmp_path / "sac.zip")
+    stats = controller.normalizer
+    env = BalanceEnv(setup, settings)
+    normalizer = VecNormalize(DummyVecEnv([lambda: env]), norm_reward=False)
+    normalizer.obs_rms.mean, normalizer.obs_rms.var = np.asarray(stats["mean"]), np.asarray(stats["var"])
+    assert 0 < np.count_nonzero(normalizer.obs_rms.var != 1.0)  # statistics that were learned
+    data = seeded_start(setup.model, setup.profile, np.random.default_rng(5), setup.kinematics)
+    mujoco.mj_forward(setup.model, data)
+    expected = controls_of(agent.predict(normalizer.normalize_obs(observation(setup.model, data, setup.profile)),
+                                         deterministic=True)[0], settings.action_map)
+    raw = controls_of(agent.predict(observation(setup.model, data, setup.profile), deterministic=True)[0],
+                      settings.action_map)
+    controller.reset(data, None)
+    controller.step(data)
+    np.testing.assert_allclose(data.ctrl[controller.muscles], expected, rtol=1e-6)
+    assert not np.allclose(expected, raw, rtol=1e-3)  # so the normalisation made a difference
 
 
 def test_env_rewards_the_alive_bonus_minus_the_cost_and_ends_at_a_fall():
@@ -192,6 +238,14 @@ def test_bad_sac_settings():
         SacSettings.from_spec({"train_freq": 0})
     with pytest.raises(ConfigError, match="baselines.sac.gradient_steps=1.5: expected a whole number"):
         SacSettings.from_spec({"gradient_steps": 1.5})
+    with pytest.raises(ConfigError, match="learning_rate_schedule='cosine': expected one of constant, linear"):
+        SacSettings.from_spec({"learning_rate_schedule": "cosine"})
+    with pytest.raises(ConfigError, match="normalize_observations='yes': expected true or false"):
+        SacSettings.from_spec({"normalize_observations": "yes"})
+    for bad in ([], [512, 0], [512.5], 512, [True]):
+        with pytest.raises(ConfigError, match="baselines.sac.net_arch=.*positive whole numbers"):
+            SacSettings.from_spec({"net_arch": bad})
+    assert SacSettings.from_spec({"net_arch": [512, 300]}).net_arch == (512, 300)
     dynsyn_ratio = SacSettings.from_spec({"train_freq": 80, "gradient_steps": 4.0})
     assert (dynsyn_ratio.train_freq, dynsyn_ratio.gradient_steps) == (80, 4) and type(dynsyn_ratio.gradient_steps) is int
 

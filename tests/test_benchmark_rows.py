@@ -39,7 +39,9 @@ def test_a_policy_file_names_its_agent_and_budget():
 
 @pytest.mark.parametrize("flag, value, named", [("--alive-bonus", "-5", "alive_bonus"), ("--seed", "-1", "seed"),
                                                 ("--episode-end", "never", "episode_end"),
-                                                ("--train-freq", "0", "train_freq")])
+                                                ("--train-freq", "0", "train_freq"),
+                                                ("--net-arch", "0", "net_arch"),
+                                                ("--learning-rate-schedule", "cosine", "learning_rate_schedule")])
 def test_learned_baselines_refuses_bad_settings_before_training(tmp_path, flag, value, named):
     import subprocess
 
