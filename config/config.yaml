@@ -103,7 +103,10 @@ exoskeleton:
 # body_touch`; `unhealthy` ends it at the CoM leaving the feet, measured and not better, also
 # with a bonus of 100 over 8 training seeds). One gradient step a decision (`sac.train_freq`,
 # `sac.gradient_steps`: 1, 1); DynSyn's 4 per 80 trains 3x faster and, at this budget, stood
-# longer on 7 and 6 of 8 training seeds, not resolved (docs/status.md, session 37).
+# longer on 7 and 6 of 8 training seeds, not resolved (docs/status.md, session 37). DynSyn's
+# whole configuration (with its learning-rate schedule, networks and observation normalisation)
+# stood longer than this for SAC on 7 of 8 (p = 0.016) but not for DynSyn (6 of 8, p = 0.086;
+# session 38), so the defaults stay.
 baselines:
   controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 2

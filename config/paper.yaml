@@ -81,7 +81,11 @@ baselines:
   duration: 60.0
   # DynSyn's update ratio (4 gradient steps per 80 decisions, its public full-body
   # configuration; the paper trained with DynSyn's code): about 13 ms a decision here
-  # instead of 50 at stable-baselines3's 1 a decision (docs/status.md, session 37)
+  # instead of 50 at stable-baselines3's 1 a decision (docs/status.md, session 37). The rest of
+  # that configuration (learning rate 1e-3 falling linearly, [512, 300] networks, normalised
+  # observations: sac.learning_rate, learning_rate_schedule, net_arch, normalize_observations)
+  # stood no measurably longer than the ratio alone over 8 training seeds (session 38), so it
+  # stays at stable-baselines3's defaults
   sac: {timesteps: 1000000, episode_seconds: 10.0, learning_starts: 10000, seed: 0,  # DynSyn's budget too
         train_freq: 80, gradient_steps: 4}
   dynsyn: {seconds: 20.0}
