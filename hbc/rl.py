@@ -486,7 +486,9 @@ class SacController(Controller):
         self.muscles = muscle_actuators(setup.model)
         self.period = float(getattr(self.agent, "hbc_action_period", settings.action_period))
         self.action_map = getattr(self.agent, "hbc_action_map", settings.action_map)
-        self.normalizer = getattr(self.agent, "hbc_observation_normalizer", None)
+        stats = getattr(self.agent, "hbc_observation_normalizer", None)
+        self.normalizer = None if stats is None else stats | {"mean": np.asarray(stats["mean"]),
+                                                              "var": np.asarray(stats["var"])}
 
     def reset(self, data, rng):
         self.next_time = -np.inf
@@ -497,7 +499,7 @@ class SacController(Controller):
             obs = observation(self.model, data, self.profile)
             if self.normalizer is not None:  # as VecNormalize did in training
                 n = self.normalizer
-                obs = np.clip((obs - np.asarray(n["mean"])) / np.sqrt(np.asarray(n["var"]) + n["epsilon"]),
+                obs = np.clip((obs - n["mean"]) / np.sqrt(n["var"] + n["epsilon"]),
                               -n["clip"], n["clip"]).astype(np.float32)
             action, _ = self.agent.predict(obs, deterministic=True)
             self.u = controls_of(action, self.action_map)
