@@ -1,4 +1,5 @@
-"""The helpers the trial benchmarks share (benchmarks/rows.py) and learning_curve.py's names."""
+"""The helpers the trial benchmarks share (benchmarks/rows.py), learning_curve.py's names and
+learning_curve_stats.py's pairing."""
 
 import csv
 import sys
@@ -10,6 +11,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 from learning_curve import agent_and_decisions  # noqa: E402
+from learning_curve_stats import comparisons  # noqa: E402
 from rows import append_rows, seed_list  # noqa: E402
 
 
@@ -35,6 +37,24 @@ def test_a_policy_file_names_its_agent_and_budget():
     assert agent_and_decisions(Path("run/sac.checkpoint")) == ("sac", None)
     with pytest.raises(ValueError, match="not a policy snapshot"):
         agent_and_decisions(Path("run/ppo_0001000.zip"))
+
+
+def test_a_learning_curve_is_compared_by_seed_snapshot_to_snapshot_and_pooled():
+    seeds = range(1, 9)
+    passive = [{"agent": "passive", "seed": s, "standing_time": 0.5} for s in seeds]
+    # snapshot 200 stands 0.1 s longer than 100 on every seed; 300 a further 0.2 s; the seed
+    # 99 row has no passive partner and must not be paired
+    curve = [{"agent": "sac", "decisions": b, "seed": s, "standing_time": 0.5 + 0.01 * s + extra}
+             for b, extra in ((100, 0.0), (200, 0.1), (300, 0.3)) for s in seeds]
+    curve += [{"agent": "sac", "decisions": 300, "seed": 99, "standing_time": 9.0}]
+    rows = {(r["decisions"], r["compared"]): r for r in comparisons(curve, passive, ["passive"], pool_from=200)}
+    step = rows[(200, "snapshot 100")]
+    assert step["n"] == 8 and step["longer"] == 8 and step["effect"] == pytest.approx(0.1)
+    assert step["p_value"] < 0.01 and step["ci_low"] == pytest.approx(0.1)
+    assert rows[(300, "passive")]["n"] == 8 and rows[(300, "passive")]["effect"] == pytest.approx(0.045 + 0.3)
+    pooled = rows[("pooled 200-300 (2 snapshots)", "passive")]
+    assert pooled["n"] == 8 and pooled["effect"] == pytest.approx(0.045 + 0.2)
+    assert (100, "snapshot 100") not in rows and ("pooled 100-300 (3 snapshots)", "passive") not in rows
 
 
 @pytest.mark.parametrize("flag, value, named", [("--alive-bonus", "-5", "alive_bonus"), ("--seed", "-1", "seed"),
