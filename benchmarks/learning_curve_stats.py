@@ -10,8 +10,8 @@ reference rows are any with agent, seed and standing_time, of which those whose 
 interval and Wilcoxon's signed-rank p (hbc.claims.paired_difference). "Pooled" is, per seed, the
 mean standing time over the agent's snapshots at --pool-from decisions or more, so one
 comparison stands for the end of training rather than for one snapshot of it; with two agents,
-their pooled times are compared with each other too. One row per
-comparison, to --out and, as a line, to the terminal.
+their pooled times are compared with each other too. One row per comparison, to --out and, as
+a line, to the terminal.
 """
 
 import argparse
