@@ -1,5 +1,5 @@
 """The helpers the trial benchmarks share (benchmarks/rows.py), learning_curve.py's names and
-learning_curve_stats.py's pairing."""
+learning_curve_stats.py's and training_seed_stats.py's pairing."""
 
 import csv
 import sys
@@ -12,6 +12,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 from learning_curve import agent_and_decisions  # noqa: E402
 from learning_curve_stats import comparisons  # noqa: E402
+from training_seed_stats import between_seed_share, paired_over_seeds, policy_medians, reference_differences  # noqa: E402,E501
 from rows import append_rows, seed_list  # noqa: E402
 
 
@@ -55,6 +56,25 @@ def test_a_learning_curve_is_compared_by_seed_snapshot_to_snapshot_and_pooled():
     pooled = rows[("pooled 200-300 (2 snapshots)", "passive")]
     assert pooled["n"] == 8 and pooled["effect"] == pytest.approx(0.045 + 0.2)
     assert (100, "snapshot 100") not in rows and ("pooled 100-300 (3 snapshots)", "passive") not in rows
+
+
+def test_arms_are_compared_policy_by_policy_over_training_seeds():
+    def arm(shift):  # 8 policies (training seeds) of 4 evaluation seeds; policy k stands 0.1 k s longer
+        return [{"agent": "sac", "train_seed": k, "seed": s, "standing_time": 0.1 * k + 0.01 * s + shift(k)}
+                for k in range(8) for s in range(4)]
+
+    x, y = arm(lambda k: 0.0), arm(lambda k: 0.05 if k < 7 else -0.05)
+    r = paired_over_seeds(policy_medians(y, "sac"), policy_medians(x, "sac"))
+    assert r["n"] == 8 and r["longer"] == 7 and r["effect"] == pytest.approx((7 * 0.05 - 0.05) / 8)
+    # exact: of the 256 sign patterns of seven +0.05 and one −0.05, 9 give a sum of 0.3 or more
+    # (any one sign flipped, or none) and 9 one of −0.3 or less
+    assert r["p_value"] == pytest.approx(18 / 256)
+    # the policies differ by far more than their evaluation seeds do
+    assert 0.95 < between_seed_share(x, "sac") < 1.0
+    noise = [{"agent": "sac", "train_seed": k, "seed": s, "standing_time": 0.1 * (s % 2)} for k in range(8) for s in range(4)]
+    assert between_seed_share(noise, "sac") == pytest.approx(-1 / 3)  # ICC(1)'s floor, −1 / (k − 1)
+    d = reference_differences(x, "sac", {s: 0.01 * s + 0.2 for s in range(4)})
+    assert d == pytest.approx({k: 0.1 * k - 0.2 for k in range(8)})
 
 
 @pytest.mark.parametrize("flag, value, named", [("--alive-bonus", "-5", "alive_bonus"), ("--seed", "-1", "seed"),
