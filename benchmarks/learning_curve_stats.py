@@ -21,10 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-
-def read_rows(path: Path) -> list[dict]:
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
+from rows import read_rows
 
 
 def by_seed(rows: list[dict]) -> dict[int, float]:

@@ -33,3 +33,9 @@ def append_rows(futures, path, describe) -> list[dict]:
             eta = wall / len(rows) * (len(futures) - len(rows))
             print(f"[{len(rows)}/{len(futures)}, {wall:.0f} s, ETA {eta:.0f} s] {describe(row)}", flush=True)
     return rows
+
+
+def read_rows(path) -> list[dict]:
+    """A CSV's rows as dicts of strings."""
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))

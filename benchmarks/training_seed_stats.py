@@ -15,45 +15,41 @@ printed too.
 """
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 
 import numpy as np
 from scipy import stats
 
+from rows import read_rows
 
-def read_rows(path: Path) -> list[dict]:
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
+
+def policy_times(rows: list[dict], agent: str) -> dict[int, dict[int, float]]:
+    """training seed -> {evaluation seed: standing time} of that agent's policy."""
+    times = {}
+    for r in rows:
+        if r["agent"] == agent:
+            times.setdefault(int(r["train_seed"]), {})[int(r["seed"])] = float(r["standing_time"])
+    return dict(sorted(times.items()))
 
 
 def policy_medians(rows: list[dict], agent: str) -> dict[int, float]:
     """training seed -> the median standing time of that policy over its evaluation seeds."""
-    seeds = sorted({int(r["train_seed"]) for r in rows if r["agent"] == agent})
-    return {k: float(np.median([float(r["standing_time"]) for r in rows
-                                if r["agent"] == agent and int(r["train_seed"]) == k])) for k in seeds}
+    return {k: float(np.median(list(t.values()))) for k, t in policy_times(rows, agent).items()}
 
 
 def reference_differences(rows: list[dict], agent: str, reference: dict[int, float]) -> dict[int, float]:
     """training seed -> the median over the policy's evaluation seeds of its standing time less
     the reference controller's on the same seed."""
-    diffs = {}
-    for r in rows:
-        if r["agent"] == agent and int(r["seed"]) in reference:
-            diffs.setdefault(int(r["train_seed"]), []).append(float(r["standing_time"]) - reference[int(r["seed"])])
-    return {k: float(np.median(v)) for k, v in sorted(diffs.items())}
+    return {k: float(np.median([v - reference[s] for s, v in t.items() if s in reference]))
+            for k, t in policy_times(rows, agent).items() if set(t) & set(reference)}
 
 
 def between_seed_share(rows: list[dict], agent: str) -> float:
     """The share of the standing time's variance that lies between training seeds: the one-way
     random-effects intraclass correlation ICC(1), (MSB − MSW) / (MSB + (k − 1) MSW), with k
     evaluation seeds a policy."""
-    times = {}
-    for r in rows:
-        if r["agent"] == agent:
-            times.setdefault(int(r["train_seed"]), []).append(float(r["standing_time"]))
-    groups = [np.array(v) for v in times.values()]
+    groups = [np.array(list(t.values())) for t in policy_times(rows, agent).values()]
     k = len(groups[0])
     if len(groups) < 2 or k < 2 or any(len(g) != k for g in groups):
         return float("nan")
