@@ -1,8 +1,9 @@
 """A learning curve's comparisons from its rows: each snapshot against the reference controllers
 (no control, posture hold, HBC), against the snapshot before it, and the last snapshots pooled.
 
-python benchmarks/learning_curve_stats.py docs/measurements/learning_curve_myofullbody_1M_ratio_80_4.csv \
-    --reference docs/measurements/baselines_dynsyn_sac_20seeds.csv --pool-from 550000 --out stats.csv
+python benchmarks/learning_curve_stats.py docs/measurements/learning_curve_myofullbody_1M_ratio_80_4_rerun.csv \
+    --reference docs/measurements/baselines_dynsyn_sac_20seeds.csv --pool-from 550000 --out stats.csv \
+    --figure curve.png
 
 The curve's rows are learning_curve.py's (agent, decisions, seed, outcome, standing_time); the
 reference rows are any with agent, seed and standing_time, of which those whose agent is named by
@@ -11,7 +12,9 @@ interval and Wilcoxon's signed-rank p (hbc.claims.paired_difference). "Pooled" i
 mean standing time over the agent's snapshots at --pool-from decisions or more, so one
 comparison stands for the end of training rather than for one snapshot of it; with two agents,
 their pooled times are compared with each other too. One row per comparison, to --out and, as
-a line, to the terminal.
+a line, to the terminal. --figure draws the snapshots' medians and quartiles beside the
+reference controllers' medians, and each snapshot's difference from the first --against with its
+interval (hbc.figures.learning_curve).
 """
 
 import argparse
@@ -72,10 +75,13 @@ def main():
     ap.add_argument("--against", nargs="+", default=["passive", "posture", "hbc"])
     ap.add_argument("--pool-from", type=int, help="pool every snapshot at this many decisions or more")
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--figure", type=Path, help="the curve and its differences from the first --against (.png or .pdf)")
     a = ap.parse_args()
     for p in (a.curve, a.reference):
         if not p.is_file():
             ap.error(f"{p}: no such file")
+    if a.figure is not None and (a.figure.suffix not in (".png", ".pdf") or not a.figure.parent.is_dir()):
+        ap.error(f"--figure {a.figure}: expected a .png or .pdf path in an existing folder")
     curve, reference = read_rows(a.curve), read_rows(a.reference)
     for name in a.against:
         if not any(r["agent"] == name for r in reference):
@@ -95,6 +101,12 @@ def main():
                 w.writerows(rows)
 
         atomic_write(a.out, write)
+    if a.figure:
+        from hbc import figures
+
+        medians = {name: float(np.median(list(by_seed([r for r in reference if r["agent"] == name]).values())))
+                   for name in a.against}
+        figures.save(figures.learning_curve(curve, rows, medians, a.against[0]), a.figure)
     return 0
 
 

@@ -321,3 +321,52 @@ def training_curve(curves: dict[str, list[dict]]):
     b.legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def learning_curve(curve: list[dict], differences: list[dict], references: dict[str, float], against: str):
+    """A learned baseline's snapshots (curve: agent, decisions, seed, standing_time), left: the
+    median standing time over the evaluation seeds with its interquartile band, and the
+    reference controllers' medians (references: name -> median; those far above the curve are
+    named at the top instead of drawn); right: each snapshot's mean paired difference from
+    `against` with its interval (differences: learning_curve_stats.py's rows), filled where
+    Wilcoxon's p < 0.05. Each agent's differences are shifted by 1 % of the budget so that both
+    intervals show."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(8, 3.2))
+    top = 2.0 * max(float(r["standing_time"]) for r in curve)
+    shift = 0.01 * max(int(r["decisions"]) for r in curve)
+    for i, agent in enumerate(sorted({r["agent"] for r in curve}, reverse=True)):
+        colour = CONDITION_COLOURS[i % 6]
+        budgets = sorted({int(r["decisions"]) for r in curve if r["agent"] == agent})
+        times = [np.array([float(r["standing_time"]) for r in curve
+                           if r["agent"] == agent and int(r["decisions"]) == d]) for d in budgets]
+        q1, median, q3 = np.array([np.percentile(t, [25, 50, 75]) for t in times]).T
+        a.fill_between(budgets, q1, q3, color=colour, alpha=0.2, lw=0)
+        a.plot(budgets, median, "o-", color=colour, ms=3, label=f"{agent} (n = {min(map(len, times))} seeds)")
+        rows = sorted((r for r in differences if r["agent"] == agent and r["compared"] == against
+                       and str(r["decisions"]).isdigit()), key=lambda r: int(r["decisions"]))
+        x = np.array([int(r["decisions"]) for r in rows]) + (i - 0.5) * shift
+        effect = np.array([float(r["effect"]) for r in rows])
+        low, high = np.array([float(r["ci_low"]) for r in rows]), np.array([float(r["ci_high"]) for r in rows])
+        b.errorbar(x, effect, yerr=[effect - low, high - effect], color=colour, lw=0.8, capsize=2, ls="none")
+        resolved = np.array([float(r["p_value"]) < 0.05 for r in rows], bool)
+        b.plot(x[resolved], effect[resolved], "o", color=colour, ms=4, label=agent)
+        b.plot(x[~resolved], effect[~resolved], "o", mfc="white", color=colour, ms=4)
+    off_scale = []
+    for j, (name, median) in enumerate(references.items()):
+        if median > top:
+            off_scale.append(f"{name} median {median:.3g} s")
+        else:
+            a.axhline(median, color="0.4", lw=0.8, ls=("--", ":", "-.")[j % 3], label=f"{name} (median)")
+    if off_scale:
+        a.set_title("off scale: " + ", ".join(off_scale), fontsize=7)
+    a.set_xlabel("training decisions")
+    a.set_ylabel("standing time (s): median, quartiles")
+    a.set_ylim(bottom=0)
+    a.legend(fontsize=6)
+    b.axhline(0, color="0.4", lw=0.8)
+    b.set_xlabel("training decisions")
+    b.set_ylabel(f"difference from {against} (s)")
+    b.set_title("paired by seed: mean, 95 % interval; filled: Wilcoxon p < 0.05", fontsize=7)
+    b.legend(fontsize=6)
+    fig.tight_layout()
+    return fig

@@ -58,6 +58,40 @@ def test_a_learning_curve_is_compared_by_seed_snapshot_to_snapshot_and_pooled():
     assert (100, "snapshot 100") not in rows and ("pooled 100-300 (3 snapshots)", "passive") not in rows
 
 
+def test_the_learning_curve_figure_draws_medians_references_and_resolved_differences():
+    from hbc import figures
+
+    seeds = range(1, 9)
+    passive = [{"agent": "passive", "seed": s, "standing_time": 0.5} for s in seeds]
+    # snapshot 100 falls 0.3 s before passive on every seed; snapshot 200 equals it on average
+    curve = [{"agent": "sac", "decisions": 100, "seed": s, "standing_time": 0.2} for s in seeds]
+    curve += [{"agent": "sac", "decisions": 200, "seed": s, "standing_time": 0.5 + (0.1 if s % 2 else -0.1)}
+              for s in seeds]
+    rows = comparisons(curve, passive, ["passive"], pool_from=None)
+    fig = figures.learning_curve(curve, rows, {"passive": 0.5, "hbc": 10.0}, "passive")
+    left, right = fig.axes
+    medians = [line for line in left.get_lines() if line.get_label().startswith("sac")]
+    assert list(medians[0].get_ydata()) == pytest.approx([0.2, 0.5])
+    assert any(list(line.get_ydata()) == [0.5, 0.5] for line in left.get_lines())  # passive's median
+    assert "hbc median 10 s" in left.get_title()  # 20 times the curve's top: named, not drawn
+    filled, open_ = [line for line in right.get_lines() if line.get_marker() == "o"]
+    assert list(filled.get_ydata()) == pytest.approx([-0.3]) and list(open_.get_ydata()) == pytest.approx([0.0])
+
+
+def test_learning_curve_stats_refuses_a_figure_it_cannot_write(tmp_path):
+    import subprocess
+
+    rows = tmp_path / "rows.csv"
+    rows.write_text("agent,decisions,seed,outcome,standing_time,policy\nsac,100,1,fell,0.2,sac_100.zip\n"
+                    "passive,,1,fell,0.5,\n")
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "learning_curve_stats.py"
+    for figure in (tmp_path / "curve.svg", tmp_path / "missing" / "curve.png"):
+        done = subprocess.run([sys.executable, str(script), str(rows), "--reference", str(rows), "--against", "passive",
+                               "--figure", str(figure)], capture_output=True, text=True)
+        assert done.returncode == 2 and "--figure" in done.stderr.strip().splitlines()[-1]
+        assert not figure.exists()
+
+
 def test_arms_are_compared_policy_by_policy_over_training_seeds():
     def arm(shift):  # 8 policies (training seeds) of 4 evaluation seeds; policy k stands 0.1 k s longer
         return [{"agent": "sac", "train_seed": k, "seed": s, "standing_time": 0.1 * k + 0.01 * s + shift(k)}
