@@ -10,7 +10,6 @@ planted, the median and largest slip and step, and the steps per trial.
 """
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 
@@ -20,6 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hbc import database  # noqa: E402
 from hbc.events import slips_and_steps  # noqa: E402
+from rows import write_rows  # noqa: E402
 
 SQL = """
 SELECT t.trial_id, t.condition, t.outcome, f.support_points, f.points_in_contact
@@ -67,10 +67,7 @@ def main():
               f"step median {s['step_median_mm']:6.1f} max {s['step_max_mm']:6.1f} mm  "
               f"steps/trial {s['steps_per_trial']:.1f}")
     if a.csv:
-        with open(a.csv, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_rows(a.csv, rows)
     return 0
 
 

@@ -12,12 +12,13 @@ runs again, so a budget of hours can run in pieces. The policy on the way is kep
 """
 
 import argparse
-import csv
 import json
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
+
+from rows import write_rows
 
 
 def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir, snapshot_every):
@@ -107,10 +108,7 @@ def main():
         futures = [pool.submit(train_and_evaluate, agent, a.model, a.model_path, sac, json.loads(a.dynsyn), seeds,
                                a.duration, out_dir, a.snapshot_every) for agent in a.agents]
         rows = [r for f in futures for r in f.result()]
-    with open(a.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(a.out, rows)
     for r in rows:
         print(r, file=sys.stderr)
 

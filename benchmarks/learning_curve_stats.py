@@ -18,23 +18,27 @@ interval (hbc.figures.learning_curve).
 """
 
 import argparse
-import csv
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from rows import read_rows
+from rows import read_rows, write_rows
 
 
 def by_seed(rows: list[dict]) -> dict[int, float]:
     return {int(r["seed"]): float(r["standing_time"]) for r in rows}
 
 
+def reference_times(reference: list[dict], against: list[str]) -> dict[str, dict[int, float]]:
+    """name -> {seed: standing time} of each reference controller named in against."""
+    return {name: by_seed([r for r in reference if r["agent"] == name]) for name in against}
+
+
 def comparisons(curve: list[dict], reference: list[dict], against: list[str], pool_from: int | None) -> list[dict]:
     from hbc.claims import paired_difference
 
-    refs = {name: by_seed([r for r in reference if r["agent"] == name]) for name in against}
+    refs = reference_times(reference, against)
     out, pooled_of = [], {}
 
     def add(agent, decisions, compared, a: dict, b: dict):
@@ -92,20 +96,11 @@ def main():
               f"{r['other_median']:.3f} s, {r['effect']:+.3f} s [{r['ci_low']:+.3f}, {r['ci_high']:+.3f}], "
               f"{r['longer']} of {r['n']} longer, p = {r['p_value']:.2g}")
     if a.out:
-        from hbc.records import atomic_write
-
-        def write(tmp):
-            with open(tmp, "w", newline="") as fh:
-                w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-                w.writeheader()
-                w.writerows(rows)
-
-        atomic_write(a.out, write)
+        write_rows(a.out, rows)
     if a.figure:
         from hbc import figures
 
-        medians = {name: float(np.median(list(by_seed([r for r in reference if r["agent"] == name]).values())))
-                   for name in a.against}
+        medians = {name: float(np.median(list(t.values()))) for name, t in reference_times(reference, a.against).items()}
         figures.save(figures.learning_curve(curve, rows, medians, a.against[0]), a.figure)
     return 0
 

@@ -35,6 +35,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from rows import write_rows
+
 REPOSITORY = Path(__file__).resolve().parents[1]
 RULES = ["events", "contact_sites", "balance_region", "com_trajectories", "rectus_femoris", "emg", "push_test",
          "database", "claims"]
@@ -225,10 +227,7 @@ def main():
         rows.append({"what": f"hbc query: {name}", **r})
         print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
     Path(a.csv).parent.mkdir(parents=True, exist_ok=True)
-    with open(a.csv, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(dict.fromkeys(k for r in rows for k in r)))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(a.csv, rows)
     return 0
 
 

@@ -1,4 +1,5 @@
-"""What the trial benchmarks share: seed lists and per-trial rows appended to a CSV as they finish."""
+"""What the trial benchmarks share: seed lists, per-trial rows appended to a CSV as they finish,
+and CSV rows read and written whole."""
 
 import csv
 import time
@@ -39,3 +40,17 @@ def read_rows(path) -> list[dict]:
     """A CSV's rows as dicts of strings."""
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
+
+
+def write_rows(path, rows: list[dict]) -> None:
+    """rows (dicts) as a CSV at path, written to a temporary name and renamed; the columns are
+    every key of the rows, in the order they first appear."""
+    from hbc.records import atomic_write
+
+    def write(tmp):
+        with open(tmp, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(dict.fromkeys(k for r in rows for k in r)))
+            w.writeheader()
+            w.writerows(rows)
+
+    atomic_write(path, write)

@@ -13,7 +13,6 @@ and their ratio; the one with the larger ratio separates devices in fewer evalua
 """
 
 import argparse
-import csv
 import dataclasses
 import json
 import sys
@@ -21,6 +20,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
+
+from rows import write_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -59,10 +60,7 @@ def main() -> int:
             print(f"{len(scores)}/{len(jobs)} trials", file=sys.stderr, flush=True)
     rows = [{"device": n, "repeat": r, "seed": s, **sc} for (n, r, s), sc in zip(jobs, scores)]
     Path(a.csv).parent.mkdir(parents=True, exist_ok=True)
-    with open(a.csv, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(a.csv, rows)
     for objective in OBJECTIVES:
         per = {n: np.array([candidate_objective(np.array([x[objective] for x in rows if x["device"] == n
                                                            and x["repeat"] == r]), objective)

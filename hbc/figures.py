@@ -329,12 +329,13 @@ def learning_curve(curve: list[dict], differences: list[dict], references: dict[
     reference controllers' medians (references: name -> median; those far above the curve are
     named at the top instead of drawn); right: each snapshot's mean paired difference from
     `against` with its interval (differences: learning_curve_stats.py's rows), filled where
-    Wilcoxon's p < 0.05. Each agent's differences are shifted by 1 % of the budget so that both
-    intervals show."""
+    Wilcoxon's p < 0.05. The agents' differences are spread by 1 % of the budget a step so that
+    every interval shows."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(8, 3.2))
     top = 2.0 * max(float(r["standing_time"]) for r in curve)
     shift = 0.01 * max(int(r["decisions"]) for r in curve)
-    for i, agent in enumerate(sorted({r["agent"] for r in curve}, reverse=True)):
+    agents = sorted({r["agent"] for r in curve}, reverse=True)
+    for i, agent in enumerate(agents):
         colour = CONDITION_COLOURS[i % 6]
         budgets = sorted({int(r["decisions"]) for r in curve if r["agent"] == agent})
         times = [np.array([float(r["standing_time"]) for r in curve
@@ -344,7 +345,7 @@ def learning_curve(curve: list[dict], differences: list[dict], references: dict[
         a.plot(budgets, median, "o-", color=colour, ms=3, label=f"{agent} (n = {min(map(len, times))} seeds)")
         rows = sorted((r for r in differences if r["agent"] == agent and r["compared"] == against
                        and str(r["decisions"]).isdigit()), key=lambda r: int(r["decisions"]))
-        x = np.array([int(r["decisions"]) for r in rows]) + (i - 0.5) * shift
+        x = np.array([int(r["decisions"]) for r in rows]) + (i - (len(agents) - 1) / 2) * shift
         effect = np.array([float(r["effect"]) for r in rows])
         low, high = np.array([float(r["ci_low"]) for r in rows]), np.array([float(r["ci_high"]) for r in rows])
         b.errorbar(x, effect, yerr=[effect - low, high - effect], color=colour, lw=0.8, capsize=2, ls="none")

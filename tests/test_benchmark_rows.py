@@ -13,7 +13,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from learning_curve import agent_and_decisions  # noqa: E402
 from learning_curve_stats import comparisons  # noqa: E402
 from training_seed_stats import between_seed_share, paired_over_seeds, policy_medians, reference_differences  # noqa: E402,E501
-from rows import append_rows, seed_list  # noqa: E402
+from rows import append_rows, read_rows, seed_list, write_rows  # noqa: E402
 
 
 def test_seed_lists():
@@ -31,6 +31,15 @@ def test_rows_are_appended_under_one_header(tmp_path, capsys):
         rows = list(csv.DictReader(fh))
     assert sorted(r["seed"] for r in rows) == ["1", "2", "3"] and out.read_text().count("seed,outcome") == 1
     assert "[2/2," in capsys.readouterr().out
+
+
+def test_rows_are_written_whole_with_every_column(tmp_path):
+    out = tmp_path / "rows.csv"
+    write_rows(out, [{"seed": 1, "outcome": "stood"}, {"seed": 2, "outcome": "fell", "error": "diverged"}])
+    assert out.read_text().splitlines()[0] == "seed,outcome,error"
+    assert read_rows(out) == [{"seed": "1", "outcome": "stood", "error": ""},
+                              {"seed": "2", "outcome": "fell", "error": "diverged"}]
+    assert [p.name for p in tmp_path.iterdir()] == ["rows.csv"]  # no temporary file left beside it
 
 
 def test_a_policy_file_names_its_agent_and_budget():
