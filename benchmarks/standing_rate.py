@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor
 from rows import append_rows, seed_list
 
 
-def one(model, model_path, seed, duration, overrides, condition):
+def one(model, model_path, seed, duration, overrides, condition, profile_path=None):
     import json
     import time
 
@@ -26,14 +26,15 @@ def one(model, model_path, seed, duration, overrides, condition):
     from hbc.study import condition_from_spec
 
     setup = prepare(model, condition_from_spec("condition", json.loads(condition)) if condition else None,
-                    apply_overrides({"planner": {"threads": 1}}, overrides), model_path)
+                    apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
     cpu = time.process_time()
     row = run_seeds(setup, [seed], duration)[0]
     cpu = time.process_time() - cpu
     out = {k: row[k] for k in ("model", "condition", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
-                               "contact_body_part", "wall_time", "plans", "sim_steps", "config_hash")}
+                               "contact_body_part", "foot_slip", "foot_step", "foot_steps", "foot_slide",
+                               "stance_spread_change", "wall_time", "plans", "sim_steps", "config_hash")}
     return {**out, "cpu_s": cpu, "sim_s_per_cpu_s": row["sim_steps"] * setup.model.opt.timestep / cpu,
-            "settings": " ".join(overrides)}
+            "settings": " ".join(overrides), "profile": profile_path or ""}
 
 
 def main():
@@ -48,12 +49,13 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--condition", help='a condition as the study config writes it, in JSON, e.g. '
                     '\'{"push": {"times": [1.0], "force": 90, "duration": 0.2}}\' (default: healthy)')
+    ap.add_argument("--profile", help="a profile YAML of your own (e.g. other contact settings)")
     ap.add_argument("--out", default="results/standing_rate.csv")
     a = ap.parse_args()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition) for s in seeds]
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] == "stood" for r in rows)
