@@ -41,6 +41,12 @@ if config.get("push_curve"):
 rule all:
     default_target: True
     input:
+        # every shard, so that one deleted (or removed as damaged) is simulated again, and
+        # everything made from it after it
+        rules.study_plan.output,
+        PLAN.shard_files("trials"),
+        PLAN.shard_files("frames"),
+        PLAN.shard_files("muscles"),
         rules.events.output,
         rules.com_trajectories.output,
         rules.balance_region.output,

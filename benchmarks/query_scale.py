@@ -11,7 +11,9 @@ python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
    scripts, SQL) is this checkout's, so a change to it is measured on the same data.
 2. Time, one after another: the page-checksum check of every shard (once per file version,
    hbc/records.py); the per-trial muscle means of every shard (rule muscle_means, one job per
-   shard, --jobs processes; done once per shard, as Snakemake would); then each analysis rule
+   shard, --jobs processes; done once per shard, as Snakemake would); what every `hbc query`
+   adds before it reads (each shard file against the dataset's study plan, hbc/manifest.py,
+   and the marks of the files already checked whole); then each analysis rule
    of the workflow as Snakemake runs it (`snakemake <rule> --forcerun <rule> --allowed-rules
    <rule>`: that job alone, on the replicated shards), and `hbc query` over the views. A rule's
    time and peak memory are its job's, from the rule's `benchmark:` file (what the workflow
@@ -152,6 +154,22 @@ def build(source: Path, out: Path, target_trials: int, jobs: int, study_file: st
             "build_s": time.perf_counter() - start}
 
 
+def write_plan(out: Path) -> int:
+    """The replicated dataset's study plan (hbc/manifest.py): every shard file with the key it
+    carries. Its shards were copied, not simulated, so the plan is the dataset as built."""
+    from hbc.manifest import PLAN_FILE, write_plan as write
+    from hbc.records import file_metadata
+
+    results = out / "results"
+    files = {}
+    for kind in ("trials", "frames", "muscles"):
+        for path in sorted((results / kind).glob("condition=*/shard-*.parquet")):
+            key = file_metadata(path).get("shard_key")
+            files[str(path.relative_to(results))] = {"shard_key": key} if key else {}
+    write(results / PLAN_FILE, files, "python benchmarks/query_scale.py")
+    return len(files)
+
+
 def timed(cmd, cwd) -> dict:
     """Wall time and peak resident memory of one command (GNU time's %M)."""
     r = subprocess.run(["/usr/bin/time", "-f", "hbc-time %e %M", *cmd], cwd=cwd, capture_output=True, text=True)
@@ -210,6 +228,14 @@ def main():
     rows.append({"what": f"rule muscle_means, {m['shards']} shards on {a.jobs} processes", "wall_s": m["wall_s"],
                  "peak_mb": float("nan"), "rc": 0, "error": f"{m['cpu_s_per_shard']:.2f} CPU s a shard"})
     print(f"{rows[-1]['what']:40s} {m['wall_s']:7.1f} s  {rows[-1]['error']}", flush=True)
+    files = write_plan(out)
+    # what every `hbc query` adds: each shard file's footer against the plan, and the marks of
+    # the files already checked whole (the first row read them)
+    plan_check = ("from hbc import database; f = database.result_files('results'); "
+                  "[database.verify(f.paths(k)) for k in ('trials', 'frames', 'muscles')]")
+    r = timed([py, "-c", plan_check], out)
+    rows.append({"what": f"study plan and marks of {files} shard files", **r})
+    print(f"{rows[-1]['what']:40s} {r['wall_s']:7.1f} s  peak {r['peak_mb']:7.0f} MB  {r['error']}", flush=True)
     import yaml
     has_exo = bool(yaml.safe_load((out / "config/scale.yaml").read_text()).get("exoskeleton"))
     for rule in RULES:

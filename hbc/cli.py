@@ -3,13 +3,21 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import math
+import os
 import signal
 import sys
 
-from .config import apply_overrides, config_from_dict, read_yaml
-from .controllers import CONTROLLERS
-from .errors import HbcError
+# MuJoCo picks its OpenGL backend when first imported (the controllers import it): without a
+# display, offscreen rendering needs EGL (Mesa's libegl1), not GLFW
+if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
+from .config import apply_overrides, config_from_dict, read_yaml  # noqa: E402
+from .controllers import CONTROLLERS  # noqa: E402
+from .errors import HbcError  # noqa: E402
+from .limits import check_range  # noqa: E402
 
 
 def _config(args):
@@ -29,6 +37,8 @@ def _common(p):
 
 
 def parser() -> argparse.ArgumentParser:
+    from .database import QUERY_MEMORY_MB, QUERY_TIMEOUT
+
     ap = argparse.ArgumentParser(prog="hbc", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
     s = sub.add_parser("simulate", help="run one seeded trial and write it as Parquet")
@@ -53,6 +63,13 @@ def parser() -> argparse.ArgumentParser:
     q.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
     q.add_argument("--csv", action="store_true", help="print CSV instead of a table")
     q.add_argument("--max-rows", type=int, default=40, help="rows shown in a table (default: 40)")
+    q.add_argument("--timeout", type=float, default=QUERY_TIMEOUT,
+                   help=f"seconds before the query is stopped (default: {QUERY_TIMEOUT:g})")
+    q.add_argument("--memory-limit", type=int, default=QUERY_MEMORY_MB, metavar="MB",
+                   help=f"DuckDB's memory for the query, in MB (default: {QUERY_MEMORY_MB})")
+    q.add_argument("--partial", action="store_true",
+                   help="query a results folder that does not match its study plan: the shards that do, "
+                        "with what is missing named")
     r = sub.add_parser("render", help="replay a recorded trial as an MP4 video or one PNG frame (headless)")
     r.add_argument("trial", help="a trial id under --results, or an `hbc simulate` output (.parquet)")
     r.add_argument("--out", required=True, help="fall.mp4 (every 1/fps s) or frame.png (one frame)")
@@ -63,33 +80,26 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--time", type=float, help="for .png: the frame nearest this time (default: the last)")
     r.add_argument("--width", type=int, default=640)
     r.add_argument("--height", type=int, default=480)
+    r.add_argument("--partial", action="store_true",
+                   help="read a results folder that does not match its study plan (see hbc query --partial)")
     r.add_argument("--muscles", choices=("none", "changed", "all"), default="none",
                    help="tendons drawn: none (fastest), only those the condition changed (in red), or all")
     return ap
 
 
 def _render(args) -> None:
-    import os
-
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    try:
-        import mujoco  # noqa: F401 (loads the OpenGL backend MUJOCO_GL names)
-    except Exception as e:  # PyOpenGL fails in several ways when the library is missing
-        from .errors import no_gl_backend
-
-        raise no_gl_backend(e) from None
     from .model import build
     from .records import writable
     from .render import load_trial, render, view_of
 
-    if not (math.isfinite(args.fps) and args.fps > 0):
-        raise HbcError(f"bad value --fps {args.fps}: must be a finite number > 0")
+    check_range("--fps", args.fps, "fps")
     for name in ("width", "height"):
-        if not 16 <= getattr(args, name) <= 8192:
-            raise HbcError(f"bad value --{name} {getattr(args, name)}: must be 16 to 8192 pixels")
+        check_range(f"--{name}", getattr(args, name), "image_pixels")
+    if args.time is not None:
+        check_range("--time", args.time, "time")
     writable(args.out)
 
-    trial = load_trial(args.trial, args.results)
+    trial = load_trial(args.trial, args.results, partial=args.partial)
     model, profile, _ = build(trial.row["model"], args.model_path, profile_path=args.profile)
     view = view_of(trial, args.muscles, width=args.width, height=args.height)
     n = render(trial, model, profile, args.out, view, fps=args.fps, at=args.time)
@@ -97,20 +107,21 @@ def _render(args) -> None:
 
 
 def _query(args) -> None:
-    import duckdb
-
     from .database import query
 
     if args.max_rows < 1:
         raise HbcError(f"bad value --max-rows {args.max_rows}: must be >= 1")
-    result = query(args.sql, args.results)
-    try:
+    check_range("--timeout", args.timeout, "query_timeout")
+    check_range("--memory-limit", args.memory_limit, "query_memory_mb")
+
+    def emit(result):
         if args.csv:
             result.pl().write_csv(sys.stdout)
         else:
             result.show(max_rows=args.max_rows, max_width=10_000)
-    except duckdb.Error as e:
-        raise HbcError(f"query failed: {str(e).splitlines()[0]}") from None
+
+    query(args.sql, args.results, emit, partial=args.partial, timeout=args.timeout,
+          memory_limit_mb=args.memory_limit)
 
 
 def _simulate(args, values) -> dict:
@@ -128,6 +139,8 @@ def _simulate(args, values) -> dict:
     if args.controller in controllers.LEARNED and not args.policy:
         raise HbcError(f"--controller {args.controller} needs --policy (a policy trained by the workflow's "
                        "train_policy rule)")
+    if args.policy and not os.path.isfile(args.policy):
+        raise HbcError(f"--policy {args.policy}: no such file")
     setup = prepare(args.model, condition, values, args.model_path, args.profile)
     options = {"policy": args.policy} if args.controller in controllers.LEARNED else {}
     controller = controllers.make(args.controller, setup, **options)
@@ -188,4 +201,10 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("\nhbc: interrupted, no output written", file=sys.stderr)
         return 130
+    except OSError as e:  # a full disk, a folder gone: the old files stay as they were
+        where = f" ({e.filename})" if e.filename else ""
+        why = e.strerror or (str(e).splitlines() or [errno.errorcode.get(e.errno, type(e).__name__)])[0]
+        print(f"hbc: error: {why}{where}; nothing was written",
+              file=sys.stderr)
+        return 2
     return 0

@@ -116,41 +116,40 @@ class HbcConfig:
         return hashlib.sha256(json.dumps(values, sort_keys=True).encode()).hexdigest()[:16]
 
     def validate(self) -> "HbcConfig":
+        from .limits import check_range, check_threads
+
         p, c = self.planner, self.controller
+        bad = "bad config value"
+        for key, kind in (("particles", "particles"), ("iterations", "iterations"), ("horizon", "horizon"),
+                          ("execution", "execution"), ("rollout_timestep", "rollout_timestep"),
+                          ("temperature", "temperature"), ("sigma_scale", "sigma_scale"),
+                          ("terminal_time", "terminal_time")):
+            check_range(f"planner.{key}", getattr(p, key), kind, label=bad)
+        check_threads("planner.threads", p.threads, label=bad)
+        check_range("controller.kp", c.kp, "gain", label=bad)
+        check_range("controller.kd", c.kd, "gain", label=bad)
+        check_range("frame_rate", self.frame_rate, "frame_rate", label=bad)
+        for w in dataclasses.fields(CostWeights):
+            check_range(f"cost.{w.name}", getattr(self.cost, w.name), "weight", label=bad)
         checks = [
-            (p.particles >= 1, "planner.particles", "must be >= 1", p.particles),
-            (p.iterations >= 1, "planner.iterations", "must be >= 1", p.iterations),
-            (p.horizon > 0, "planner.horizon", "must be > 0", p.horizon),
-            (p.execution > 0, "planner.execution", "must be > 0", p.execution),
-            (p.rollout_timestep > 0, "planner.rollout_timestep", "must be > 0", p.rollout_timestep),
             (1 <= p.top_k <= p.particles, "planner.top_k", f"must be in [1, particles={p.particles}]", p.top_k),
-            (p.temperature > 0, "planner.temperature", "must be > 0", p.temperature),
-            (p.sigma_scale > 0, "planner.sigma_scale", "must be > 0", p.sigma_scale),
             (0 <= p.sigma_min <= 1, "planner.sigma_min", "must be in [0, 1]", p.sigma_min),
-            (p.threads >= 0, "planner.threads", "must be >= 0", p.threads),
             (p.replan in REPLAN, "planner.replan", f"must be one of {', '.join(REPLAN)}", p.replan),
             (p.execute in EXECUTE, "planner.execute", f"must be {' or '.join(EXECUTE)}", p.execute),
             (p.rollout_arms in ROLLOUT_ARMS, "planner.rollout_arms", f"must be {' or '.join(ROLLOUT_ARMS)}",
              p.rollout_arms),
-            (p.terminal_time >= 0, "planner.terminal_time", "must be >= 0", p.terminal_time),
             (p.replan_tolerance > 0, "planner.replan_tolerance", "must be > 0", p.replan_tolerance),
             (p.replan_velocity_tolerance > 0, "planner.replan_velocity_tolerance", "must be > 0",
              p.replan_velocity_tolerance),
             (p.replan != "on_deviation" or p.execution <= p.replan_max_interval <= p.horizon,
              "planner.replan_max_interval",
              f"must be in [execution={p.execution}, horizon={p.horizon}]", p.replan_max_interval),
-            (c.kp >= 0, "controller.kp", "must be >= 0", c.kp),
-            (c.kd >= 0, "controller.kd", "must be >= 0", c.kd),
-            (self.frame_rate > 0, "frame_rate", "must be > 0", self.frame_rate),
             (0 < self.stored_frame_rate <= self.frame_rate, "stored_frame_rate",
              f"must be in (0, frame_rate={self.frame_rate}]", self.stored_frame_rate),
         ]
-        for w in dataclasses.fields(CostWeights):
-            v = getattr(self.cost, w.name)
-            checks.append((v >= 0, f"cost.{w.name}", "must be >= 0", v))
         for ok, key, why, value in checks:
             if not ok:
-                raise ConfigError(f"bad config value {key}={value!r}: {why}")
+                raise ConfigError(f"{bad} {key}={value!r}: {why}")
         return self
 
 
@@ -246,7 +245,14 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     if "=" not in text:
         raise ConfigError(f"bad --set {text!r}: expected KEY=VALUE, e.g. planner.particles=32")
     key, raw = text.split("=", 1)
-    return key.strip().split("."), yaml.safe_load(raw)
+    value = yaml.safe_load(raw)
+    if isinstance(value, str):  # YAML 1.1 reads 1e8 and nan as text; on a command line they are numbers
+        for number in (int, float):
+            try:
+                return key.strip().split("."), number(value)
+            except ValueError:
+                pass
+    return key.strip().split("."), value
 
 
 def apply_overrides(values: dict[str, Any], overrides: list[str]) -> dict[str, Any]:

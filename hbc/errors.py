@@ -11,8 +11,10 @@ class ProfileError(HbcError):
 
 
 def no_gl_backend(error: BaseException) -> HbcError:
+    """One line: the backend tried, why it failed (the first line of its error), and what works."""
     import os
 
-    return HbcError(f"no OpenGL backend for offscreen rendering (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')}): "
-                    "install Debian's libegl1 and libgl1-mesa-dri and use MUJOCO_GL=egl, or libosmesa6 and "
-                    f"MUJOCO_GL=osmesa ({type(error).__name__}: {error})")
+    backend = os.environ.get("MUJOCO_GL") or "glfw"
+    why = (str(error).strip().splitlines() or [type(error).__name__])[0][:200]
+    return HbcError(f"no OpenGL backend for offscreen rendering (MUJOCO_GL={backend}: {why}); headless, "
+                    "it needs Debian's libegl1 and libgl1-mesa-dri (MUJOCO_GL=egl) or libosmesa6 (MUJOCO_GL=osmesa)")

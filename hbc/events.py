@@ -15,10 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 
 DIRECTIONS = ("forward", "left", "backward", "right")
-# s: a trial's first ~30 ms are the body settling onto the floor (placed 0.5 mm above it, the
-# heels and toes come into contact and the CoM comes over the support polygon); a shorter
-# trial would be judged a fall at 0 s
-MIN_DURATION = 0.05
 
 
 @dataclass

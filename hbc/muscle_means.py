@@ -54,7 +54,8 @@ def first_push(condition_changes: str | None) -> float | None:
 
 def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
     """The muscle_means rows of one shard (trials and frames written by the same job)."""
-    muscles = list(file_metadata(frames_path)["muscles"])
+    frames_meta = file_metadata(frames_path)
+    muscles = list(frames_meta["muscles"])
     trials = read_table(trials_path).select(["trial_id", "condition", "fall_onset_time",
                                              "condition_changes"]).to_pylist()
     frames = read_table(frames_path).select(["trial_id", "time", "muscle_force", "activation"])
@@ -90,7 +91,9 @@ def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
     for name in ("muscle_index", "mean_force", "mean_activation", "rms_activation"):
         columns[name] = np.concatenate(columns[name]) if columns[name] else np.array([], SCHEMA.field(name).type.to_pandas_dtype())
     table = pa.Table.from_pydict(columns, schema=SCHEMA)
-    return with_metadata(table, {"settle_time": settle, "muscles": muscles})
+    # the shard's key (hbc/manifest.py): the study plan tells a stale muscle table by it
+    key = {"shard_key": frames_meta["shard_key"]} if "shard_key" in frames_meta else {}
+    return with_metadata(table, {"settle_time": settle, "muscles": muscles, **key})
 
 
 def query(con, sql, groups: dict[str, list[str]], period: str, conditions, stood_only: bool):

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ConfigError
+from .limits import check_range
 
 
 # a push's direction relative to the body's forward direction (the profile's `forward`)
@@ -31,13 +32,14 @@ class Push:
         unknown = set(spec) - set(known)
         if unknown:
             raise ConfigError(f"unknown config key {where}.{sorted(unknown)[0]} (known: {', '.join(known)})")
-        try:
-            times = tuple(float(t) for t in spec.get("times", []))
-            force, duration = float(spec["force"]), float(spec["duration"])
-        except (KeyError, TypeError, ValueError) as e:
-            raise ConfigError(f"bad config value {where}: needs times (list of s), force (N), duration (s): {e}") from None
-        if not times or min(times) < 0 or force < 0 or duration <= 0:
-            raise ConfigError(f"bad config value {where}: times must be >= 0 (at least one), force >= 0, duration > 0")
+        times = spec.get("times", [])
+        if not isinstance(times, (list, tuple)) or not times or "force" not in spec or "duration" not in spec:
+            raise ConfigError(f"bad config value {where}: needs times (a list of s, at least one), force (N), "
+                              "duration (s)")
+        bad = "bad config value"
+        times = tuple(float(check_range(f"{where}.times", t, "time", label=bad)) for t in times)
+        force = float(check_range(f"{where}.force", spec["force"], "push_force", label=bad))
+        duration = float(check_range(f"{where}.duration", spec["duration"], "push_duration", label=bad))
         direction = str(spec.get("direction", "random"))
         if direction != "random" and direction not in DIRECTIONS:
             raise ConfigError(f"bad config value {where}.direction={direction!r}: must be random, "

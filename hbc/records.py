@@ -292,20 +292,25 @@ def _verified_mark(path: Path) -> Path:
 
 
 def _version(path: Path) -> str:
+    """A file's version as the kernel keeps it: its inode, size, modification time and inode
+    change time. The last is set by the kernel on every write, rename or `touch` and cannot be
+    set back by any call, so a file rewritten with its old size and modification time restored
+    (`touch -r`) still reads as changed."""
     st = path.stat()
-    return f"{st.st_size} {st.st_mtime_ns}"
+    return f"{st.st_ino} {st.st_size} {st.st_mtime_ns} {st.st_ctime_ns}"
 
 
 def verify_parquet(paths, rebuild: str | None = None, remember: bool = False) -> None:
     """Read every page of every file, checking its checksum (batch by batch, so memory stays
     small); the first damaged file is named, with how to rebuild it. remember: a file checked
-    whole is marked (`.NAME.verified` beside it, holding its size and modification time), and
-    not read again until it changes: at a study's scale every analysis job would otherwise read
-    every shard whole."""
+    whole is marked (`.NAME.verified` beside it, holding its version: _version), and not read
+    again until it changes: at a study's scale every analysis job would otherwise read every
+    shard whole."""
     for path in map(Path, paths):
         mark = _verified_mark(path)
         try:
-            if remember and mark.is_file() and mark.read_text() == _version(path):
+            version = _version(path)  # taken before the read: a change during it is read next time
+            if remember and mark.is_file() and mark.read_text() == version:
                 continue
             for _ in pq.ParquetFile(path, page_checksum_verification=True).iter_batches(batch_size=4096):
                 pass
@@ -316,7 +321,7 @@ def verify_parquet(paths, rebuild: str | None = None, remember: bool = False) ->
             raise HbcError(f"damaged Parquet file {path} ({str(e).splitlines()[0]}){how}") from None
         if remember:
             try:
-                atomic_write(mark, lambda tmp, v=_version(path): Path(tmp).write_text(v))
+                atomic_write(mark, lambda tmp, v=version: Path(tmp).write_text(v))
             except (OSError, HbcError):  # a read-only copy of the results is checked every time
                 pass
 

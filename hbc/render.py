@@ -12,6 +12,7 @@ import json
 import os
 import sys
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -96,7 +97,7 @@ def load_trial_from(con, trial_sql: str, params: dict | None = None) -> Trial:
     return _trial(row, frames, f"trial {row['trial_id']!r}")
 
 
-def load_trial(trial: str, results: str | Path = "results") -> Trial:
+def load_trial(trial: str, results: str | Path = "results", partial: bool = False) -> Trial:
     """A trial by its id from the workflow's results, or an `hbc simulate` output file."""
     path = Path(trial)
     if path.suffix == ".parquet" and path.is_file():
@@ -111,7 +112,7 @@ def load_trial(trial: str, results: str | Path = "results") -> Trial:
         return _trial(rows[0], frames.to_pylist(), str(path))
     from .database import connect_results
 
-    con = connect_results(results)
+    con = connect_results(results, partial)
     if not con.sql("SELECT 1 FROM trials WHERE trial_id = $id", params={"id": trial}).fetchall():
         raise HbcError(f"no trial {trial!r} under {results} (list them: hbc query \"SELECT trial_id FROM trials\")")
     return load_trial_from(con, "SELECT * FROM trials WHERE trial_id = $id", {"id": trial})
@@ -124,7 +125,9 @@ class TrialRenderer:
         model.vis.global_.offheight = max(model.vis.global_.offheight, view.height)
         self._show_tendons(view)
         try:
-            self.renderer = mujoco.Renderer(model, view.height, view.width, max_geom=20000)
+            with warnings.catch_warnings():  # GLFW warns as well as failing; the error says why
+                warnings.simplefilter("ignore")
+                self.renderer = mujoco.Renderer(model, view.height, view.width, max_geom=20000)
         except Exception as e:  # the backend's own errors vary: ImportError, RuntimeError, AttributeError
             raise no_gl_backend(e) from None
         self.data = mujoco.MjData(model)

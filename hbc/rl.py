@@ -316,6 +316,11 @@ def train_sac(setup: TrialSetup, settings: SacSettings, policy_out, curve_out, l
             agent = agent_class(DynSynPolicy, wrapped, policy_kwargs=policy_kwargs, **extra, **common)
         else:
             agent = agent_class("MlpPolicy", wrapped, policy_kwargs=policy_kwargs, **common)
+    from stable_baselines3.common.logger import Logger
+
+    # SB3's default logger makes an empty SB3-<date> folder in the system's temp folder on
+    # every learn(); the training curve is written by Curve instead
+    agent.set_logger(Logger(folder=None, output_formats=[]))
     agent.learn(total_timesteps=settings.timesteps - agent.num_timesteps, callback=Curve(),
                 reset_num_timesteps=not resumed)
     _save_policy(agent, settings, policy_out)

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import time
 import uuid
+from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
 
 from . import controllers, records
 from .errors import HbcError
-from .events import MIN_DURATION
+from .limits import MIN_DURATION, RANGES, check_disk, frames_megabytes
 from .summary import frame_metadata, summarise
 from .trial import Progress, TrialResult, run_trial
 from .trial_setup import TrialSetup
@@ -28,18 +29,22 @@ def run_seed(setup: TrialSetup, seed: int, duration: float, controller: controll
 
 def run_seeds(setup: TrialSetup, seeds, duration: float, *, controller: str | controllers.Controller = "hbc",
               trials_out=None, frames_out=None, log=None, progress=None, progress_every: float = 10.0,
-              stop_requested=None) -> list[dict]:
+              stop_requested=None, metadata: dict | None = None) -> list[dict]:
     """The seeds' trials, one after another, and their rows (records.TRIAL_SCHEMA).
     trials_out, frames_out: where the rows and the frames go (both written only once every
     trial has run, under temporary names first; both carry one record id).
     log: a stream for a line per trial with the ETA; progress: a stream for the live line
-    (simulated time, wall time, ETA) every progress_every seconds."""
+    (simulated time, wall time, ETA) every progress_every seconds. metadata: more hbc metadata
+    for both files (a shard's key, hbc/manifest.py)."""
     check_duration(duration)
     for seed in seeds:
         check_seed(seed)
     for path in (trials_out, frames_out):
         if path is not None:
             records.writable(path)
+    if frames_out is not None:
+        check_disk(Path(frames_out).parent, frames_megabytes(setup.profile.name, duration * len(seeds),
+                                                             setup.config.stored_frame_rate), "the trials")
     if isinstance(controller, str):
         controller = controllers.make(controller, setup)
     rows, frame_tables, start = [], [], time.perf_counter()
@@ -58,7 +63,7 @@ def run_seeds(setup: TrialSetup, seeds, duration: float, *, controller: str | co
             log.write(f"trial {n}/{len(seeds)} done: {row['outcome']}, standing {row['standing_time']:.2f} s; "
                       f"{wall:.0f} s wall, ETA {wall / n * (len(seeds) - n):.0f} s\n")
             log.flush()
-    meta = {**frame_metadata(setup.model, setup.profile), "record_id": uuid.uuid4().hex}
+    meta = {**frame_metadata(setup.model, setup.profile), **(metadata or {}), "record_id": uuid.uuid4().hex}
     writes = []
     if frames_out is not None:
         frames = pa.concat_tables(frame_tables) if frame_tables else records.FRAME_SCHEMA.empty_table()
@@ -73,9 +78,10 @@ SEED_MAX = 2**63 - 1  # seeds are stored as int64
 
 
 def check_duration(duration: float) -> None:
-    if not (np.isfinite(duration) and duration >= MIN_DURATION):
-        raise HbcError(f"bad value --duration {duration}: must be a finite number of seconds >= {MIN_DURATION} "
-                       "(the body settles onto the floor over its first ~30 ms)")
+    longest = RANGES["duration"][1]
+    if not (np.isfinite(duration) and MIN_DURATION <= duration <= longest):
+        raise HbcError(f"bad value --duration {duration}: must be a finite number of seconds in [{MIN_DURATION}, "
+                       f"{longest:g}] (the body settles onto the floor over its first ~30 ms)")
 
 
 def check_seed(seed: int) -> None:

@@ -9,14 +9,16 @@ from __future__ import annotations
 
 import hashlib
 import math
+import re
 import sys
 
 import mujoco
 
-from .config import effective_config
+from .config import HbcConfig, effective_config
 from .controllers import check_name
 from .errors import ConfigError
 from .exo import Exoskeleton
+from .limits import check_disk, check_range, frames_megabytes
 from .model import Condition
 from .push import Push
 from .runner import run_seeds
@@ -59,13 +61,15 @@ def condition_from_spec(name: str, spec: dict | None) -> Condition:
 
 def run_shard(model_name: str, condition_name: str, changes: dict, seeds: list[int], duration: float,
               values: dict | None, trials_out, frames_out, model_path=None, profile_path=None,
-              tuned_gains: dict | None = None, log=sys.stderr) -> list[dict]:
-    """A shard's trials of one condition, written as its trials and frames files. changes: the
-    condition's spec in the study config; an `optimised` exoskeleton takes tuned_gains."""
+              tuned_gains: dict | None = None, log=sys.stderr, metadata: dict | None = None) -> list[dict]:
+    """A shard's trials of one condition, written as its trials and frames files (with
+    `metadata`, its key). changes: the condition's spec in the study config; an `optimised`
+    exoskeleton takes tuned_gains."""
     if changes.get("exo") == "optimised":
         changes = {**changes, "exo": tuned_gains}
     setup = prepare(model_name, condition_from_spec(condition_name, changes), values, model_path, profile_path)
-    return run_seeds(setup, seeds, duration, trials_out=trials_out, frames_out=frames_out, log=log, progress=log)
+    return run_seeds(setup, seeds, duration, trials_out=trials_out, frames_out=frames_out, log=log, progress=log,
+                     metadata=metadata)
 
 
 def seeds_for(base_seed: int, seed_key: str, indices: list[int]) -> list[int]:
@@ -105,7 +109,6 @@ def check_study(study: dict, config_files=()) -> dict:
     """Everything about a study config that would fail only once its jobs run, checked before
     any job starts (ConfigError, one line). Returns the model's raw profile."""
     from .config import merged, read_yaml
-    from .events import MIN_DURATION
     from .model import contact_options, load_model, model_xml_path
     from .profile import load_profile_file
     from .trial_setup import check_step_multiples
@@ -113,14 +116,12 @@ def check_study(study: dict, config_files=()) -> dict:
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
         read_yaml(path, "study config")
     conditions = study["conditions"]
-    durations = [("duration", study["duration"]), ("baselines.duration",
-                                                   (study.get("baselines") or {}).get("duration", 1.0))]
-    durations += [(f"conditions.{name}.duration", spec["duration"]) for name, spec in conditions.items()
-                  if spec.get("duration") is not None]
-    for key, duration in durations:
-        if not (math.isfinite(duration) and duration >= MIN_DURATION):
-            raise ConfigError(f"bad config value {key}={duration!r}: must be a finite number of seconds "
-                              f">= {MIN_DURATION} (the body settles onto the floor over its first ~30 ms)")
+    for name in conditions:  # YAML reads `1:` and `true:` as a number and a boolean
+        if not (isinstance(name, str) and CONDITION_NAME.fullmatch(name)):
+            typed = str(name).lower() if isinstance(name, bool) else name
+            raise ConfigError(f"bad condition name {name!r}: must be text of letters, digits, _ and - "
+                              f"(quote it in YAML: '{typed}':)")
+    _check_numbers(study)
     if reference_condition(study) not in conditions:
         raise ConfigError(f"analysis.reference_condition: no condition named {reference_condition(study)!r}")
     for c in quiet_conditions(study):
@@ -170,6 +171,62 @@ def check_study(study: dict, config_files=()) -> dict:
             if body not in bodies:
                 raise ConfigError(f"conditions.{name}.push.body: the model has no body {body!r} (or use pelvis, head)")
     return raw
+
+
+CONDITION_NAME = re.compile(r"[A-Za-z0-9_-]+")
+
+
+def _check_numbers(study: dict) -> None:
+    """Every number of a study config in its range (hbc/limits.py), and room on the disk for
+    the frames it would write."""
+    bad = "bad config value"
+    conditions = study["conditions"]
+    baselines = study.get("baselines") or {}
+    durations = [("duration", study["duration"])]
+    durations += [(f"conditions.{name}.duration", spec["duration"]) for name, spec in conditions.items()
+                  if spec.get("duration") is not None]
+    if baselines:
+        durations.append(("baselines.duration", baselines.get("duration", 1.0)))
+        check_range("baselines.trials", baselines.get("trials", 0), "trials", label=bad)
+    for key, duration in durations:
+        check_range(key, duration, "duration", label=bad)
+    check_range("trials_per_shard", study["trials_per_shard"], "trials_per_shard", label=bad)
+    check_range("threads_per_trial", study.get("threads_per_trial", 1), "threads_per_trial", label=bad)
+    if isinstance(study["base_seed"], bool) or not isinstance(study["base_seed"], int) \
+            or not 0 <= study["base_seed"] < 2**63:
+        raise ConfigError(f"{bad} base_seed={study['base_seed']!r}: must be an integer in [0, 2**63 - 1]")
+    for name, spec in conditions.items():
+        check_range(f"conditions.{name}.trials", spec.get("trials", 0), "trials", label=bad)
+    analysis = study.get("analysis") or {}
+    for key, kind in (("settle_time", "time"),):
+        if key in analysis:
+            check_range(f"analysis.{key}", analysis[key], kind, label=bad)
+    for key in ("balance_region_mass", "balance_region_bin"):
+        if key in analysis and not (isinstance(analysis[key], (int, float)) and math.isfinite(analysis[key])
+                                    and 0 < analysis[key] <= 1):
+            raise ConfigError(f"{bad} analysis.{key}={analysis[key]!r}: must be a finite number in (0, 1]")
+    tuning = (study.get("exoskeleton") or {}).get("tuning")
+    if tuning:
+        check_range("exoskeleton.tuning.duration", tuning["duration"], "evaluation_duration", label=bad)
+        check_range("exoskeleton.tuning.trials", tuning["trials"], "trials", label=bad)
+        for key in ("iterations", "initial", "batch"):
+            if key in tuning:
+                check_range(f"exoskeleton.tuning.{key}", tuning[key], "iterations_bo", label=bad)
+        check_range("exoskeleton.tuning.workers", tuning.get("workers", 1), "workers", label=bad)
+    if study.get("push_curve"):
+        check_range("push_curve.time", study["push_curve"].get("time", 1.0), "time", label=bad)
+    sim_seconds = sum(float(spec.get("duration", study["duration"])) * int(spec.get("trials", 0))
+                      for spec in conditions.values())
+    stored = merged_stored_frame_rate(study)
+    check_disk("results", frames_megabytes(study["model"], sim_seconds, stored), "the study")
+
+
+def merged_stored_frame_rate(study: dict) -> float:
+    """The frames' stored rate of a study: the most any condition stores (500 Hz by default)."""
+    rates = [((study.get("settings") or {}) | (spec.get("settings") or {})).get("stored_frame_rate")
+             for spec in study["conditions"].values()]
+    rates = [r for r in rates if isinstance(r, (int, float)) and math.isfinite(r) and r > 0]
+    return max(rates, default=HbcConfig().stored_frame_rate)
 
 
 def _check_exoskeleton(exo: dict, conditions: dict) -> None:

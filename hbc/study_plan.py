@@ -8,11 +8,14 @@ a config file rerun nothing, and a changed value reruns exactly the jobs that re
 from __future__ import annotations
 
 import json
+import os
+import shlex
 from pathlib import Path
+from types import SimpleNamespace
 
 from . import job_resources as resources
 from .config import HbcConfig, effective_config, merged
-from .database import REBUILD
+from .manifest import DEFAULT_COMMAND, shard_key
 from .records import check_footers
 from .push_curve import curve_levels, with_push_curve
 from .controllers import LEARNED
@@ -22,15 +25,31 @@ from .study import check_study, condition_duration, quiet_conditions, reference_
 
 
 def _json(value) -> str:
-    return json.dumps(value, sort_keys=True)
+    return json.dumps(value, sort_keys=True, allow_nan=False)
+
+
+def run_command(config_files=(), config_overrides=None, cores: int = 2) -> str:
+    """The snakemake command that builds this study again: its --configfile and --config
+    options, as the run was started with them."""
+    parts = ["snakemake", "--cores", str(cores)]
+    for path in config_files:
+        rel = os.path.relpath(path)
+        parts += ["--configfile", rel if not rel.startswith("..") else str(path)]
+    pairs = [f"{k}={v if isinstance(v, str) else json.dumps(v)}" for k, v in (config_overrides or {}).items()]
+    if pairs:
+        parts += ["--config", *pairs]
+    return shlex.join(parts)
 
 
 class StudyPlan:
-    def __init__(self, config: dict, config_files=(), sql_dir: str | Path = "workflow/sql"):
+    def __init__(self, config: dict, config_files=(), sql_dir: str | Path = "workflow/sql",
+                 command: str = DEFAULT_COMMAND):
         """Checks everything about the config that would fail only once its jobs run, and
-        names any shard whose Parquet footer is damaged (HbcError, one line)."""
+        names any shard whose Parquet footer is damaged (HbcError, one line). command: the
+        snakemake command the run was started with (run_command), for the hints."""
         config = with_push_curve(config)  # the push_curve section's conditions, as any other
         self.config = config
+        self.command = command
         self.profile = check_study(config, config_files)  # the model's raw profile
         self.model_name = self.profile.get("name", config["model"])
         self.shards = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
@@ -50,7 +69,7 @@ class StudyPlan:
         self.curve_levels = curve_levels(config["push_curve"]) if config.get("push_curve") else []
         self.sql_dir = Path(sql_dir)
         self.render_picks = self._render_picks()
-        check_footers(self.shard_files("trials") + self.shard_files("frames"), REBUILD)
+        check_footers(self.shard_files("trials") + self.shard_files("frames"), f"rm {{path}} && {command}")
 
     # --- trials -------------------------------------------------------------------------
     def shard_files(self, kind: str, conditions=None) -> list[str]:
@@ -63,6 +82,26 @@ class StudyPlan:
     def muscle_records(self, wildcards=None) -> dict:
         """The trials and the per-trial muscle means (rule muscle_means) of the study."""
         return {"trials": self.shard_files("trials"), "muscles": self.shard_files("muscles")}
+
+    def shard_key(self, wildcards, code: str) -> str:
+        """The key of a shard's params (hbc/manifest.py): what its files carry and the study
+        plan lists, so a shard made by another config or other code reads as stale."""
+        return shard_key({"model": self.config["model"], "model_path": self.config.get("model_path"),
+                          "duration": self.shard_duration(wildcards), "seeds": self.shard_seeds(wildcards),
+                          "condition": self.condition_changes(wildcards),
+                          "settings": self.shard_settings(wildcards), "code": code})
+
+    def manifest(self, code: str) -> str:
+        """Every shard file of the study (relative to results/) and the metadata it must carry
+        (JSON, for the study_plan rule's params)."""
+        files = {}
+        for condition, shard in self.shards:
+            key = self.shard_key(SimpleNamespace(condition=condition, shard=str(shard)), code)
+            for kind in ("trials", "frames"):
+                files[f"{kind}/condition={condition}/shard-{shard}.parquet"] = {"shard_key": key}
+            files[f"muscles/condition={condition}/shard-{shard}.parquet"] = {
+                "shard_key": key, "settle_time": self.analysis["settle_time"]}
+        return _json(files)
 
     def shard_seeds(self, wildcards) -> list[int]:
         return self.shards[(wildcards.condition, int(wildcards.shard))]["seeds"]

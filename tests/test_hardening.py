@@ -258,7 +258,7 @@ def test_a_profile_needs_no_model_key_with_a_model_path(tmp_path):
 def test_config_hash_ignores_the_thread_count():
     from hbc.config import config_from_dict
 
-    one, many = config_from_dict({"planner": {"threads": 1}}), config_from_dict({"planner": {"threads": 8}})
+    one, many = config_from_dict({"planner": {"threads": 1}}), config_from_dict({"planner": {"threads": 0}})
     assert one.digest() == many.digest()
     assert config_from_dict({"planner": {"particles": 13}}).digest() != one.digest()
 

@@ -16,6 +16,7 @@ EXO_ON = f"myofullbody/exo_on/{trial_seed(1, 'push_test', 0)}"
 
 
 def render(study, *args, env=None):
+    """hbc render in a process of its own, with `env` over this one's environment."""
     return subprocess.run([sys.executable, "-m", "hbc", "render", *args, "--results", str(study / "results")],
                           capture_output=True, text=True, env={**os.environ, **(env or {})}, timeout=300)
 
@@ -43,13 +44,24 @@ def test_one_frame_is_a_picture_of_the_body(study, tmp_path):
     assert (middle > 180).mean() > 0.02 and (img[440:, :].mean(axis=2) < 120).mean() > 0.5
 
 
+def test_headless_rendering_needs_no_setting(study, tmp_path):
+    out = tmp_path / "frame.png"
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")}
+    r = subprocess.run([sys.executable, "-m", "hbc", "render", INJURED, "--out", str(out), "--width", "160",
+                        "--height", "120", "--results", str(study / "results")],
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert Image.open(out).size == (160, 120)
+
+
 def test_a_missing_gl_backend_and_an_unknown_trial_are_named(study, tmp_path):
     # glx needs an X display, which a headless machine lacks
     r = render(study, INJURED, "--out", str(tmp_path / "x.png"),
                env={"MUJOCO_GL": "glx", "DISPLAY": ""})
     assert r.returncode == 2
-    last = r.stderr.strip().splitlines()[-1]
-    assert last.startswith("hbc: error: no OpenGL backend") and "libegl1" in last
+    err = r.stderr.strip().splitlines()
+    assert len(err) == 1, r.stderr  # one line, the backend's own message in it cut to its first
+    assert err[0].startswith("hbc: error: no OpenGL backend for offscreen rendering (MUJOCO_GL=glx:") and "libegl1" in err[0]
     r = render(study, "myofullbody/healthy/0", "--out", str(tmp_path / "x.png"))
     assert r.returncode == 2 and "no trial 'myofullbody/healthy/0'" in r.stderr
     assert list(tmp_path.iterdir()) == []

@@ -5,6 +5,7 @@ import copy
 import json
 import os
 import re
+import shlex
 import subprocess
 import sys
 
@@ -14,7 +15,7 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 from replay import force_mismatch
-from workflow_util import ROOT, SNAKEMAKE, snakemake
+from workflow_util import ROOT, SNAKEMAKE, assert_same_records, snakemake
 
 from hbc.records import file_metadata
 from hbc.study import trial_seed
@@ -22,7 +23,7 @@ from hbc.study import trial_seed
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
            "push_success", "push_glutei", "standing_duration", "sac_training"]
 ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders", "claims",
-                  "rectus_femoris", "emg", "muscle_means"}
+                  "rectus_femoris", "emg", "muscle_means", "study_plan"}
 
 
 def planned_jobs(workdir) -> list[tuple[str, dict]]:
@@ -317,7 +318,9 @@ def test_a_truncated_shard_is_named_before_any_job_with_how_to_rebuild_it(study)
     assert r.returncode != 0
     out = r.stdout + r.stderr
     assert "damaged Parquet file results/frames/condition=injured/shard-0.parquet" in out
-    assert "rm results/frames/condition=injured/shard-0.parquet && snakemake --cores 2" in out
+    # the command as this run was started, so that it rebuilds this study and no other
+    assert ("rm results/frames/condition=injured/shard-0.parquet && snakemake --cores 2 --config "
+            "study=config/tiny.yaml") in out
     assert planned_jobs(study) == []
 
 
@@ -370,3 +373,35 @@ def test_a_workflow_script_runs_by_hand_for_debugging(study):
     assert trials == str(study / "results/trials/condition=injured/shard-0.parquet")
     assert shard_log.endswith("results/logs/simulate_shard/injured/shard-0.log")
     assert planned_jobs(study) == []
+
+
+def test_a_deleted_shard_is_simulated_again_with_everything_made_from_it(study):
+    """Removed as a damaged shard's hint says, a shard is a target again: the next run
+    simulates it and remakes the tables, and until then `hbc query` refuses the folder, with
+    a command that rebuilds it as printed."""
+    shard = study / "results/trials/condition=injured/shard-0.parquet"
+    copy = study / "injured-before.parquet"
+    copy.write_bytes(shard.read_bytes())
+    shard.unlink()
+    query = [sys.executable, "-m", "hbc", "query", "--csv", "--results", str(study / "results"),
+             "SELECT count(*) AS n FROM trials"]
+    r = subprocess.run(query, capture_output=True, text=True)
+    err = r.stderr.strip()
+    assert r.returncode == 2 and len(err.splitlines()) == 1, err
+    assert "1 shard file missing (trials/condition=injured/shard-0.parquet)" in err
+    partial = subprocess.run([*query, "--partial"], capture_output=True, text=True)
+    assert partial.returncode == 0 and partial.stdout.split() == ["n", "4"]
+    assert "missing (trials/condition=injured/shard-0.parquet)" in partial.stderr
+    jobs = planned_jobs(study)
+    assert ("simulate_shard", {"condition": "injured", "shard": "0"}) in jobs
+    assert {"events", "database", "muscle_means", "claims"} <= {rule for rule, _ in jobs}
+    command = re.search(r"Rebuild it: (.*) \(or read", err).group(1)
+    assert command == "snakemake --cores 2 --config study=config/tiny.yaml"
+    args = shlex.split(command)
+    rebuilt = subprocess.run([*SNAKEMAKE, *args[1:]], cwd=study, capture_output=True, text=True, timeout=600)
+    assert rebuilt.returncode == 0, rebuilt.stderr[-2000:]
+    assert planned_jobs(study) == []
+    assert_same_records(copy, shard)
+    copy.unlink()
+    assert subprocess.run(query, capture_output=True, text=True).stdout.split() == ["n", "5"]
+    assert len(pl.read_csv(study / "results/tables/events.csv")) == 5

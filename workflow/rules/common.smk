@@ -4,13 +4,17 @@ from snakemake.exceptions import WorkflowError
 
 from hbc.code_version import code_version
 from hbc.errors import HbcError
-from hbc.study_plan import StudyPlan
+from hbc.study_plan import StudyPlan, run_command
 
 min_version("9.0")
 
+# the command the hints print (a damaged shard's, `hbc query`'s): this run's own options
+RUN_COMMAND = run_command(
+    workflow.config_settings.configfiles, workflow.config_settings.config
+)
 
 try:  # everything that would fail only at job time fails now, in one line
-    PLAN = StudyPlan(config, workflow.configfiles)
+    PLAN = StudyPlan(config, workflow.configfiles, command=RUN_COMMAND)
 except HbcError as e:
     raise WorkflowError(f"hbc: error: {e}") from None
 

@@ -1,3 +1,6 @@
+SHARD_CODE = hbc_code("simulate_shard.py")
+
+
 rule simulate_shard:
     input:
         unpack(PLAN.exo_gains_input),
@@ -15,7 +18,8 @@ rule simulate_shard:
         mem_mb=PLAN.shard_mem_mb,
         runtime=PLAN.shard_runtime,
     params:
-        code=hbc_code("simulate_shard.py"),
+        code=SHARD_CODE,
+        key=lambda wildcards: PLAN.shard_key(wildcards, SHARD_CODE),
         model=config["model"],
         model_path=config.get("model_path"),
         duration=PLAN.shard_duration,
@@ -24,3 +28,18 @@ rule simulate_shard:
         settings=PLAN.shard_settings,
     script:
         "../scripts/simulate_shard.py"
+
+
+rule study_plan:
+    output:
+        "results/study_plan.json",
+    log:
+        "results/logs/study_plan.log",
+    localrule: True
+    conda:
+        "../../envs/hbc.yaml"
+    params:
+        files=PLAN.manifest(SHARD_CODE),
+        command=RUN_COMMAND,
+    script:
+        "../scripts/study_plan.py"
