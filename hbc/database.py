@@ -53,8 +53,7 @@ def connect(trials, frames, muscles=None, database: str = ":memory:") -> duckdb.
 
 
 def verify(files) -> None:
-    for f in files:
-        verify_parquet([f], rebuild_hint(f), remember=True)
+    verify_parquet(files, rebuild_hint, remember=True)
 
 
 def connect_results(results: str | Path = "results", partial: bool = False) -> duckdb.DuckDBPyConnection:

@@ -16,7 +16,7 @@ import json
 from pathlib import Path
 
 from .errors import HbcError
-from .records import atomic_write, file_metadata
+from .records import MARKED_METADATA, atomic_write, checked_metadata
 
 PLAN_FILE = "study_plan.json"
 KINDS = ("trials", "frames", "muscles")
@@ -28,7 +28,11 @@ def shard_key(params: dict) -> str:
 
 
 def write_plan(path: str | Path, files: dict[str, dict], command: str) -> None:
-    """files: path relative to the results folder -> the metadata its file must carry."""
+    """files: path relative to the results folder -> the metadata its file must carry (keys
+    of records.MARKED_METADATA, which a checked file's mark keeps)."""
+    unknown = {k for want in files.values() for k in want} - set(MARKED_METADATA)
+    if unknown:
+        raise ValueError(f"a study plan checks only {', '.join(MARKED_METADATA)}, not {', '.join(sorted(unknown))}")
     text = json.dumps({"command": command, "files": files}, sort_keys=True, indent=1)
     atomic_write(path, lambda tmp: Path(tmp).write_text(text + "\n"))
 
@@ -83,7 +87,7 @@ class ResultFiles:
             missing += [f for f in sorted(planned) if f not in present[kind]]
             good = []
             for f in sorted(set(planned) & set(present[kind])):
-                meta = file_metadata(self.results / f)
+                meta = checked_metadata(self.results / f)
                 if any(meta.get(k) != v for k, v in planned[f].items()):
                     stale.append(f)
                 else:

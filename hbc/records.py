@@ -300,30 +300,66 @@ def _version(path: Path) -> str:
     return f"{st.st_ino} {st.st_size} {st.st_mtime_ns} {st.st_ctime_ns}"
 
 
-def verify_parquet(paths, rebuild: str | None = None, remember: bool = False) -> None:
+# the hbc metadata a verified mark keeps (the keys a study plan checks, hbc/manifest.py), so
+# that a reader of a checked file need not open it for them
+MARKED_METADATA = ("shard_key", "settle_time")
+
+
+def _current_mark(path: Path, version: str) -> dict | None:
+    """The metadata a current mark of path holds, or None when there is none or it is stale."""
+    try:
+        recorded, newline, meta = _verified_mark(path).read_text().partition("\n")
+    except OSError:
+        return None
+    if recorded != version or not newline:  # changed since, or a mark without the metadata line
+        return None
+    try:
+        meta = json.loads(meta)
+    except ValueError:
+        return None
+    return meta if isinstance(meta, dict) else None
+
+
+def verify_parquet(paths, rebuild=None, remember: bool = False) -> None:
     """Read every page of every file, checking its checksum (batch by batch, so memory stays
-    small); the first damaged file is named, with how to rebuild it. remember: a file checked
-    whole is marked (`.NAME.verified` beside it, holding its version: _version), and not read
-    again until it changes: at a study's scale every analysis job would otherwise read every
-    shard whole."""
+    small); the first damaged file is named, with how to rebuild it (rebuild: a template with
+    {path}, or a function of the path). remember: a file checked whole is marked
+    (`.NAME.verified` beside it, holding its version, _version, and its MARKED_METADATA), and
+    not read again until it changes: at a study's scale every analysis job would otherwise
+    read every shard whole."""
     for path in map(Path, paths):
-        mark = _verified_mark(path)
         try:
             version = _version(path)  # taken before the read: a change during it is read next time
-            if remember and mark.is_file() and mark.read_text() == version:
+            if remember and _current_mark(path, version) is not None:
                 continue
             for _ in pq.ParquetFile(path, page_checksum_verification=True).iter_batches(batch_size=4096):
                 pass
         except FileNotFoundError:
             raise HbcError(f"missing Parquet file: {path}") from None
         except (pa.ArrowInvalid, OSError) as e:
-            how = f"; rebuild it: {rebuild.format(path=path)}" if rebuild else ""
+            hint = rebuild(path) if callable(rebuild) else rebuild.format(path=path) if rebuild else None
+            how = f"; rebuild it: {hint}" if hint else ""
             raise HbcError(f"damaged Parquet file {path} ({str(e).splitlines()[0]}){how}") from None
         if remember:
+            meta = {k: v for k, v in file_metadata(path).items() if k in MARKED_METADATA}
+            text = f"{version}\n{json.dumps(meta, sort_keys=True)}"
             try:
-                atomic_write(mark, lambda tmp, v=version: Path(tmp).write_text(v))
+                atomic_write(_verified_mark(path), lambda tmp, t=text: Path(tmp).write_text(t))
             except (OSError, HbcError):  # a read-only copy of the results is checked every time
                 pass
+
+
+def checked_metadata(path: str | os.PathLike) -> dict[str, object]:
+    """The MARKED_METADATA of a Parquet file: from its mark while the file is as it was when
+    checked whole (no need to open it), else from its footer."""
+    path = Path(path)
+    try:
+        marked = _current_mark(path, _version(path))
+    except OSError:
+        marked = None
+    if marked is not None:
+        return marked
+    return {k: v for k, v in file_metadata(path).items() if k in MARKED_METADATA}
 
 
 def file_metadata(path: str | os.PathLike) -> dict[str, object]:

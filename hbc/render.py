@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import sys
 import time
 import warnings
@@ -114,7 +115,9 @@ def load_trial(trial: str, results: str | Path = "results", partial: bool = Fals
 
     con = connect_results(results, partial)
     if not con.sql("SELECT 1 FROM trials WHERE trial_id = $id", params={"id": trial}).fetchall():
-        raise HbcError(f"no trial {trial!r} under {results} (list them: hbc query \"SELECT trial_id FROM trials\")")
+        where = "" if Path(results) == Path("results") else f" --results {shlex.quote(str(results))}"
+        raise HbcError(f"no trial {trial!r} under {results} (list them: hbc query{where} "
+                       f"\"SELECT trial_id FROM trials\")")
     return load_trial_from(con, "SELECT * FROM trials WHERE trial_id = $id", {"id": trial})
 
 

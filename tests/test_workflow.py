@@ -297,6 +297,10 @@ def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
     ("conditions: {pushed: {trials: 1, push: {times: [0.02], force: 10, duration: 0.01, body: wing}}}",
      "no body 'wing'"),
     ("conditions: {healthy: {trials: 1}, healthy: {trials: 2}}", "key 'healthy' given twice (line 1"),
+    ("conditions: {p: {trials: 1, push: {times: [0.02], force: .nan, duration: 0.01}}}",
+     "conditions.p.push.force=nan: must be a finite number in [0, 10000] N"),
+    ("settings: {planner: {particles: 1000000000}}", "planner.particles=1000000000: must be an integer in [1, 1024]"),
+    ("conditions: {1: {trials: 1}}", "bad condition name 1"),
 ])
 def test_bad_config_fails_before_any_job(study, tmp_path, bad, message):
     extra = tmp_path / "bad.yaml"
