@@ -82,11 +82,12 @@ def check_threads(key: str, value: int, error=ConfigError, label: str = "bad val
     return value
 
 
-# bytes of the frames files per simulated second at 500 Hz: MyoFullBody's measured 1.39 MB
-# (README, "Records"), rounded up; a model with more muscles stores more per frame, so any
-# other model is taken at MS-Human-700's 700 muscles' share of it
-FRAMES_MB_PER_SIM_S = {"myofullbody": 1.5}
-OTHER_MODEL_FRAMES_MB_PER_SIM_S = 2.6
+# MB of the frames files per simulated second at 500 Hz, rounded up from a 0.5 s trial's frames
+# file (`hbc simulate --seed 1 --duration 0.5`: 0.78 MB on MyoFullBody, 0.90 MB on
+# MS-Human-700; a 5 s study's frames store 1.39 MB a second, docs/data.md); a model of a
+# user's own is taken at MS-Human-700's figure
+FRAMES_MB_PER_SIM_S = {"myofullbody": 1.6, "ms-human-700": 1.9}
+OTHER_MODEL_FRAMES_MB_PER_SIM_S = 1.9
 
 
 def frames_megabytes(model_name: str, sim_seconds: float, stored_frame_rate: float = 500.0) -> float:
