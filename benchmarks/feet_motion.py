@@ -18,6 +18,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hbc import database  # noqa: E402
+from hbc.errors import HbcError  # noqa: E402
 from hbc.events import slips_and_steps  # noqa: E402
 from rows import write_rows  # noqa: E402
 
@@ -29,8 +30,8 @@ ORDER BY t.trial_id, f.frame
 """
 
 
-def per_trial(results: Path) -> list[dict]:
-    con = database.connect_results(results)
+def per_trial(results: Path, partial: bool = False) -> list[dict]:
+    con = database.connect_results(results, partial)
     rows = []
     for (tid,), g in con.sql(SQL).pl().group_by("trial_id", maintain_order=True):
         m = len(g["points_in_contact"][0])
@@ -59,8 +60,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--results", default="results")
     ap.add_argument("--csv", help="per-trial rows to this file")
+    ap.add_argument("--partial", action="store_true",
+                    help="a results folder that does not match its study plan: the shards that do")
     a = ap.parse_args()
-    rows = per_trial(Path(a.results))
+    try:
+        rows = per_trial(Path(a.results), a.partial)
+    except HbcError as e:
+        print(f"hbc: error: {e}", file=sys.stderr)
+        return 2
     for s in summary(rows):
         print(f"{s['condition']:14s} {s['outcome']:6s} n={s['trials']:3d}  slid >= 1 cm: {s['slid_1cm']:3d}  "
               f"slip median {s['slip_median_mm']:6.1f} max {s['slip_max_mm']:6.1f} mm  "

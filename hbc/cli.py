@@ -109,8 +109,7 @@ def _render(args) -> None:
 def _query(args) -> None:
     from .database import query
 
-    if args.max_rows < 1:
-        raise HbcError(f"bad value --max-rows {args.max_rows}: must be >= 1")
+    check_range("--max-rows", args.max_rows, "query_rows")
     check_range("--timeout", args.timeout, "query_timeout")
     check_range("--memory-limit", args.memory_limit, "query_memory_mb")
 

@@ -29,12 +29,17 @@ import mujoco
 import numpy as np
 
 from .errors import ConfigError
+from .limits import check_range
 from .mj import joint_widths, muscle_actuators
 from .profile import root_joints
 from .trial import seeded_start
 
 SIMILARITY_WINDOW = 100  # frames per window of the cosine similarity (DynSyn's)
 RESTARTS = 20  # k-medoids restarts; the lowest loss is kept
+
+
+# upper bounds (hbc/limits.py) of the settings with one
+DYNSYN_RANGES = {"groups": "trials", "seconds": "duration", "velocity": "weight", "period": "horizon", "seed": "seed"}
 
 
 @dataclass(frozen=True)
@@ -70,6 +75,8 @@ class DynSynSettings:
                 ok, want = number and v > 0, "a positive number"
             if not ok:
                 raise ConfigError(f"bad config value baselines.dynsyn.{k}={v!r}: expected {want}")
+            if k in DYNSYN_RANGES:
+                check_range(f"baselines.dynsyn.{k}", v, DYNSYN_RANGES[k], label="bad config value")
         return cls(**{k: int(v) if k in ints else float(v) for k, v in spec.items()})
 
     def group_count(self, muscles: int) -> int:

@@ -15,11 +15,17 @@ import mujoco
 import numpy as np
 
 from .errors import ConfigError, HbcError
+from .limits import check_range
 from .mj import object_id
 from .posture import pelvis_forward, pelvis_forward_local
 
 GAINS = ("kp_e", "kd_e", "kp_t", "kd_t", "w")
 SIDES = ("left", "right")
+
+
+# every setting's range (hbc/limits.py)
+EXO_RANGES = {"torque_limit": "torque", "kp_e": "gain", "kd_e": "gain", "kp_t": "gain", "kd_t": "gain",
+              "w": "share", "tilt_sigma": "angle", "tilt_range": "angle"}
 
 
 @dataclass(frozen=True)
@@ -42,11 +48,8 @@ class Exoskeleton:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ConfigError(f"bad config value {where}.{key}={value!r}: expected a number")
         exo = cls(**{k: float(v) for k, v in spec.items()})
-        if not 0 <= exo.w <= 1:
-            raise ConfigError(f"bad config value {where}.w={exo.w}: must be in [0, 1]")
-        for k in ("torque_limit", "kp_e", "kd_e", "kp_t", "kd_t", "tilt_sigma", "tilt_range"):
-            if getattr(exo, k) < 0:
-                raise ConfigError(f"bad config value {where}.{k}={getattr(exo, k)}: must be >= 0")
+        for k, kind in EXO_RANGES.items():
+            check_range(f"{where}.{k}", getattr(exo, k), kind, label="bad config value")
         return exo
 
     def to_dict(self) -> dict:

@@ -45,6 +45,21 @@ RANGES: dict[str, tuple[float, float, bool, str]] = {
     "iterations_bo": (1, 100_000, True, ""),
     "workers": (1, 256, True, ""),
     "query_timeout": (0.0, 86_400.0, False, "s"),
+    "query_rows": (1, 1_000_000, True, "rows"),
+    # learned baselines (hbc/rl.py, hbc/dynsyn.py): a 100,000-transition replay buffer is
+    # about 390 MB of checkpoint, so 10^7 is about 40 GB
+    "decisions": (1, 10**9, True, ""),
+    "buffer_size": (1, 10**7, True, "transitions"),
+    "batch_size": (1, 65_536, True, ""),
+    "gradient_steps": (1, 10_000, True, ""),
+    "layer_width": (1, 4096, True, ""),
+    "learning_rate": (0.0, 1.0, False, ""),
+    "bonus": (0.0, 1e6, True, ""),
+    "seed": (0, 2**31 - 1, True, ""),
+    # the hip exoskeleton (hbc/exo.py)
+    "torque": (0.0, 1000.0, True, "N·m"),
+    "angle": (0.0, 3.15, True, "rad"),
+    "share": (0.0, 1.0, True, ""),
     "query_memory_mb": (64, 1 << 20, True, "MB"),
 }
 

@@ -12,6 +12,7 @@ CoM leaves the feet's support polygon or sinks below `healthy_com_height`) or af
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from dataclasses import dataclass
@@ -25,9 +26,16 @@ from . import support
 from .controllers import Controller
 from .cost import state_from_arrays, support_point_positions
 from .impacts import ground_hits
+from .limits import check_range
 from .mj import muscle_actuators
 from .trial import seeded_start
 from .trial_setup import TrialSetup
+
+
+SAC_RANGES = {"timesteps": "decisions", "learning_starts": "decisions", "buffer_size": "buffer_size",
+              "batch_size": "batch_size", "train_freq": "decisions", "gradient_steps": "gradient_steps",
+              "seed": "seed", "learning_rate": "learning_rate", "alive_bonus": "bonus",
+              "action_period": "horizon", "episode_seconds": "duration", "healthy_com_height": "share"}
 
 
 @dataclass(frozen=True)
@@ -118,8 +126,14 @@ class SacSettings:
                                   "the start CoM height, in (0, 1]")
         ints = {"timesteps", "learning_starts", "buffer_size", "batch_size", "seed", "train_freq", "gradient_steps"}
         for k in ints & spec.keys():
-            if spec[k] != int(spec[k]):
+            if not math.isfinite(spec[k]) or spec[k] != int(spec[k]):
                 raise ConfigError(f"bad config value baselines.sac.{k}={spec[k]!r}: expected a whole number")
+        for k, v in spec.items():  # every number finite and in its range (hbc/limits.py)
+            if k in SAC_RANGES:
+                check_range(f"baselines.sac.{k}", v, SAC_RANGES[k], label="bad config value")
+            elif k == "net_arch":
+                for width in v:
+                    check_range("baselines.sac.net_arch", width, "layer_width", label="bad config value")
         as_is = set(CHOICES) | {"normalize_observations"}
         return cls(**{k: v if k in as_is else tuple(v) if k == "net_arch" else int(v) if k in ints else float(v)
                       for k, v in spec.items()})

@@ -132,6 +132,8 @@ def check_study(study: dict, config_files=()) -> dict:
     contact_options(raw)
     timestep = mujoco.MjSpec.from_file(str(xml)).option.timestep  # parsed, not compiled
     exo = study.get("exoskeleton")
+    if exo:  # named as the config writes it, before the conditions that take it
+        Exoskeleton.from_spec("exoskeleton.device", exo.get("device") or {})
     muscle_names, body_names = set(), set()
     for name, spec in conditions.items():
         check_step_multiples(effective_config(raw.get("settings"), merged(study.get("settings"), spec.get("settings"))),

@@ -237,6 +237,13 @@ BAD_STUDIES = [
     ({"threads_per_trial": 10**8}, "threads_per_trial=100000000"),
     ({"exoskeleton.tuning.workers": 10**6}, "exoskeleton.tuning.workers=1000000"),
     ({"analysis.settle_time": float("nan")}, "analysis.settle_time=nan"),
+    ({"baselines.sac": {"timesteps": 10**12}}, "baselines.sac.timesteps=1000000000000"),
+    ({"baselines.sac": {"learning_rate": float("nan")}}, "baselines.sac.learning_rate=nan"),
+    ({"baselines.sac": {"buffer_size": 10**9}}, "baselines.sac.buffer_size=1000000000"),
+    ({"baselines.sac": {"net_arch": [10**6]}}, "baselines.sac.net_arch=1000000"),
+    ({"baselines.dynsyn": {"seconds": 1e9}}, "baselines.dynsyn.seconds=1000000000.0"),
+    ({"exoskeleton.device": {"torque_limit": float("inf")}}, "exoskeleton.device.torque_limit=inf"),
+    ({"conditions.exo_on.exo": {"kp_e": float("nan")}}, "conditions.exo_on.exo.kp_e=nan"),
 ]
 
 
