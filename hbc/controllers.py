@@ -1,6 +1,5 @@
-"""Controllers behind one interface. A trial resets its controller with the start state and
-the trial's random stream, then calls `step` on every physics step, after mj_step1 has
-computed the muscle lengths and velocities the controls depend on; `step` writes data.ctrl.
+"""Controllers by name, behind one interface (hbc/controller_interface.py: reset per trial,
+then one control step per physics step, writing data.ctrl).
 
 - `hbc`: the paper's method. MPPI over target joint coordinates z (and the exoskeleton's
   pelvis-tilt target, with one) plans every `planner.execution` seconds from the measured
@@ -19,6 +18,7 @@ import mujoco
 import numpy as np
 
 from .controller import LowLevelController
+from .controller_interface import Controller
 from .errors import ConfigError
 from .exo import ExoPolicy
 from .mj import muscle_actuators
@@ -27,24 +27,6 @@ from .posture import pelvis_forward_local
 from .cost import BalanceCost
 from .rollout import Rollouts
 from .rollout_model import rollout_model
-
-
-class Controller:
-    """The interface: reset per trial, then one control step per physics step."""
-
-    plan_cost = math.nan  # the last plan's best cost (planners only), recorded with every frame
-    plans = 0  # plans made in the trial (planners only)
-
-    def reset(self, data: mujoco.MjData, rng: np.random.Generator) -> None:
-        pass
-
-    def step(self, data: mujoco.MjData) -> None:
-        raise NotImplementedError
-
-    def weakened_saturation(self) -> float | None:
-        """Share of control steps on which a weakened muscle was asked for activation >= 1
-        (None when nothing was weakened or no muscle was driven toward a target)."""
-        return None
 
 
 class Passive(Controller):

@@ -17,6 +17,7 @@ from .config import CostWeights
 from .errors import ConfigError
 from .posture import pelvis_forward
 from .profile import Profile
+from .support import norm as _norm, stance_widths, support_point_positions
 
 TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance",
          "foot_travel")
@@ -35,24 +36,6 @@ class BalanceState:
     pelvis_rotation: np.ndarray | None = None  # (n, 9) row-major, for the heading term
     qvel: np.ndarray | None = None  # (n, nv), for the joint-velocity term
     support_start: np.ndarray | None = None  # (n, m, 2) where the support points stood when the rollout began
-
-
-def support_point_positions(profile: Profile, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
-    """(n, m, 3) world positions of the profile's support points from body poses."""
-    bodies, local = profile.support_bodies, profile.support_local
-    rot = xmat[:, bodies].reshape(len(xmat), len(bodies), 3, 3)
-    return xpos[:, bodies] + np.einsum("nmij,mj->nmi", rot, local)
-
-
-def stance_widths(profile: Profile, support_points: np.ndarray) -> np.ndarray:
-    """(n,) horizontal distance between the right and the left foot's support-point centroids."""
-    right, left = profile.feet_points
-    return _norm(support_points[:, right, :2].mean(axis=1) - support_points[:, left, :2].mean(axis=1))
-
-
-def _norm(x: np.ndarray) -> np.ndarray:
-    """np.linalg.norm(x, axis=-1), the same sums, without its dispatch (called every rollout step)."""
-    return np.sqrt(np.add.reduce(x * x, axis=-1))
 
 
 def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity, qvel=None,

@@ -9,7 +9,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from .cost import stance_widths, support_point_positions
+from .support import stance_widths, support_point_positions
 from .errors import HbcError
 from .mj import object_id, posed
 from .profile import Profile, load_profile_file, resolve, root_joints

@@ -23,8 +23,8 @@ import mujoco
 import numpy as np
 
 from . import support
-from .controllers import Controller
-from .cost import state_from_arrays, support_point_positions
+from .controller_interface import Controller
+from .cost import state_from_arrays
 from .impacts import ground_hits
 from .limits import check_range
 from .mj import muscle_actuators
@@ -142,7 +142,7 @@ class SacSettings:
 def observation(model, data, profile) -> np.ndarray:
     """Joint state (without the root's horizontal position), CoM relative to the feet, CoM velocity."""
     mujoco.mj_subtreeVel(model, data)
-    points = support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
+    points = support.support_point_positions(profile, data.xpos[None], data.xmat[None])[0]
     com = data.subtree_com[0] - np.append(points[:, :2].mean(axis=0), points[:, 2].min())
     return np.concatenate([data.qpos[2:], data.qvel, com, data.subtree_linvel[0, :2]]).astype(np.float32)
 

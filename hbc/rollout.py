@@ -9,7 +9,8 @@ import numpy as np
 
 from .config import HbcConfig
 from .controller import LowLevelController
-from .cost import BalanceCost, at_capture_point, state_from_arrays, support_point_positions
+from .cost import BalanceCost, at_capture_point, state_from_arrays
+from .support import support_point_positions
 from .exo import ExoPolicy
 from .profile import Profile
 

@@ -14,7 +14,7 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from .cost import support_point_positions
+from .support import support_point_positions
 from .errors import ProfileError
 from .mj import object_id, posed
 from .profile import Profile, root_joints

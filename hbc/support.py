@@ -1,8 +1,27 @@
-"""The support polygon: convex hull of the heel and toe points in ground contact."""
+"""The support polygon: convex hull of the heel and toe points in ground contact, and where
+those points are (from the bodies' poses and a model profile's points)."""
 
 from __future__ import annotations
 
 import numpy as np
+
+
+def support_point_positions(profile, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
+    """(n, m, 3) world positions of the profile's support points from body poses."""
+    bodies, local = profile.support_bodies, profile.support_local
+    rot = xmat[:, bodies].reshape(len(xmat), len(bodies), 3, 3)
+    return xpos[:, bodies] + np.einsum("nmij,mj->nmi", rot, local)
+
+
+def stance_widths(profile, support_points: np.ndarray) -> np.ndarray:
+    """(n,) horizontal distance between the right and the left foot's support-point centroids."""
+    right, left = profile.feet_points
+    return norm(support_points[:, right, :2].mean(axis=1) - support_points[:, left, :2].mean(axis=1))
+
+
+def norm(x: np.ndarray) -> np.ndarray:
+    """np.linalg.norm(x, axis=-1), the same sums, without its dispatch (called every rollout step)."""
+    return np.sqrt(np.add.reduce(x * x, axis=-1))
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:

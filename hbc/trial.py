@@ -11,8 +11,8 @@ import mujoco
 import numpy as np
 
 from . import support
-from .controllers import Controller
-from .cost import state_from_arrays, support_point_positions
+from .controller_interface import Controller
+from .cost import state_from_arrays
 from .exo import exo_actuators
 from .impacts import GroundTouches, forces_per_body, ground_hits
 from .mj import muscle_actuators, object_id
@@ -159,7 +159,7 @@ def run_trial(setup: TrialSetup, controller: Controller, seed: int, duration: fl
         frames.time.append(float(data.time))
         frames.com.append(com)
         frames.com_velocity.append(data.subtree_linvel[0, :2].copy())
-        frames.support_points.append(support_point_positions(profile, data.xpos[None], data.xmat[None])[0])
+        frames.support_points.append(support.support_point_positions(profile, data.xpos[None], data.xmat[None])[0])
         frames.qpos.append(data.qpos.copy())
         frames.qvel.append(data.qvel.copy())
         frames.activation.append(data.act[act_adr].astype(np.float32))

@@ -3,7 +3,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from hbc.baselines import evaluate
-from hbc.cost import support_point_positions
+from hbc.support import support_point_positions
 from hbc.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
 from hbc.errors import ConfigError
 from hbc.rl import BalanceEnv, SacController, SacSettings, controls_of, fallen, policy_from_checkpoint, train_sac
