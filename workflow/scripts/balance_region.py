@@ -8,11 +8,11 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params
-forward = file_metadata(i.frames[0])["forward"]
-con = database.connect(i.trials, i.frames)
-com = analysis.standing_com(con, i.sql, i.start_sql, p.settle, list(p.conditions), forward)
-regions, table = analysis.balance_regions(*com, p.mass, p.bin)
-write_dataframe(o.table, pl.DataFrame(table))
-write_dataframe(o.data, pl.DataFrame(analysis.region_grid(regions)))
-figures.save(figures.balance_regions(regions, p.reference, p.mass), o.png, o.pdf)
+inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
+forward = file_metadata(inputs.frames[0])["forward"]
+con = database.connect(inputs.trials, inputs.frames)
+com = analysis.standing_com(con, inputs.sql, inputs.start_sql, params.settle, list(params.conditions), forward)
+regions, table = analysis.balance_regions(*com, params.mass, params.bin)
+write_dataframe(outputs.table, pl.DataFrame(table))
+write_dataframe(outputs.data, pl.DataFrame(analysis.region_grid(regions)))
+figures.save(figures.balance_regions(regions, params.reference, params.mass), outputs.png, outputs.pdf)

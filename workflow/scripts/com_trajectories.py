@@ -6,10 +6,10 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params
-forward = file_metadata(i.frames[0])["forward"]
-con = database.connect(i.trials, i.frames)
-rows = database.run_sql_file(con, i.sql, {"reference": p.reference, "examples": p.examples})
+inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
+forward = file_metadata(inputs.frames[0])["forward"]
+con = database.connect(inputs.trials, inputs.frames)
+rows = database.run_sql_file(con, inputs.sql, {"reference": params.reference, "examples": params.examples})
 paths, data = analysis.com_paths(rows, forward)
-write_dataframe(o.data, data)
-figures.save(figures.com_trajectories(paths), o.png, o.pdf)
+write_dataframe(outputs.data, data)
+figures.save(figures.com_trajectories(paths), outputs.png, outputs.pdf)

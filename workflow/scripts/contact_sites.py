@@ -10,11 +10,12 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o = snakemake.input, snakemake.output
-forward = file_metadata(i.frames[0])["forward"]
-con = database.connect(i.trials, i.frames)
-counts, positions = analysis.contact_sites(database.run_sql_file(con, i.sql), forward)
-clinical = pl.read_csv(i.clinical).filter(pl.col("quantity") == "probability_of_impact").to_dicts()
+inputs, outputs = snakemake.input, snakemake.output
+forward = file_metadata(inputs.frames[0])["forward"]
+con = database.connect(inputs.trials, inputs.frames)
+counts, positions = analysis.contact_sites(database.run_sql_file(con, inputs.sql), forward)
+clinical = pl.read_csv(inputs.clinical).filter(pl.col("quantity") == "probability_of_impact").to_dicts()
 floats = ("fall_duration", "contact_force", "contact_force_bw", "impact_velocity_z")
-write_dataframe(o.data, pl.DataFrame(positions, schema_overrides={c: pl.Float64 for c in floats}))
-figures.save(figures.contact_sites(counts, positions, clinical, [r for r in REGIONS if r != "foot"]), o.png, o.pdf)
+write_dataframe(outputs.data, pl.DataFrame(positions, schema_overrides={c: pl.Float64 for c in floats}))
+figures.save(figures.contact_sites(counts, positions, clinical, [r for r in REGIONS if r != "foot"]),
+             outputs.png, outputs.pdf)

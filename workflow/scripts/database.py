@@ -5,5 +5,5 @@ from hbc import database
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-i = snakemake.input
-database.write_database(snakemake.output[0], i.trials, i.frames, i.muscles)
+inputs = snakemake.input
+database.write_database(snakemake.output[0], inputs.trials, inputs.frames, inputs.muscles)

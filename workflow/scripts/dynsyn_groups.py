@@ -8,7 +8,7 @@ from hbc.trial_setup import prepare
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-p = snakemake.params
-setup = prepare(p.model, values=json.loads(p.settings), model_path=p.model_path)
-record = build_groups(setup, DynSynSettings.from_spec(json.loads(p.dynsyn)), snakemake.output[0], log=sys.stderr)
+params = snakemake.params
+setup = prepare(params.model, values=json.loads(params.settings), model_path=params.model_path)
+record = build_groups(setup, DynSynSettings.from_spec(json.loads(params.dynsyn)), snakemake.output[0], log=sys.stderr)
 print(f"{len(record['groups'])} groups of {record['muscles']} muscles, loss {record['loss']:.3f}", file=sys.stderr)

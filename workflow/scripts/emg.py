@@ -10,13 +10,13 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params
-profile = load_profile_file(p.model)
-groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], profile["muscles"],
+inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
+profile = load_profile_file(params.model)
+groups = muscle_groups(file_metadata(inputs.muscles[0])["muscles"], profile["muscles"],
                        {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
-con = database.connect(i.trials, [], i.muscles)
-rows = muscle_means.query(con, i.sql, groups, "standing", p.conditions, stood_only=True)
+con = database.connect(inputs.trials, [], inputs.muscles)
+rows = muscle_means.query(con, inputs.sql, groups, "standing", params.conditions, stood_only=True)
 summary = analysis.emg_summary(rows, groups)
-reference = pl.read_csv(i.reference).to_dicts()
-write_dataframe(o.data, pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}))
-figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), o.png, o.pdf)
+reference = pl.read_csv(inputs.reference).to_dicts()
+write_dataframe(outputs.data, pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}))
+figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), outputs.png, outputs.pdf)

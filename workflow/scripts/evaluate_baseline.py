@@ -8,7 +8,8 @@ from hbc.rl import SacSettings
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-p, w = snakemake.params, snakemake.wildcards
-evaluate(w.controller, p.model, p.model_path, list(p.seeds), p.duration, json.loads(p.settings), snakemake.output[0],
-         policy=getattr(snakemake.input, "policy", None), sac_settings=SacSettings.from_spec(json.loads(p.sac)),
+params, wildcards = snakemake.params, snakemake.wildcards
+evaluate(wildcards.controller, params.model, params.model_path, list(params.seeds), params.duration,
+         json.loads(params.settings), snakemake.output[0],
+         policy=getattr(snakemake.input, "policy", None), sac_settings=SacSettings.from_spec(json.loads(params.sac)),
          log=sys.stderr)

@@ -5,9 +5,9 @@ from hbc.records import write_dataframe
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-i, o = snakemake.input, snakemake.output
-con = database.connect(i.trials, i.frames)
-events = database.run_sql_file(con, i.events_sql)
-write_dataframe(o.events, events)
-write_dataframe(o.events_csv, events)
-write_dataframe(o.summary, database.run_sql_file(con, i.summary_sql))
+inputs, outputs = snakemake.input, snakemake.output
+con = database.connect(inputs.trials, inputs.frames)
+events = database.run_sql_file(con, inputs.events_sql)
+write_dataframe(outputs.events, events)
+write_dataframe(outputs.events_csv, events)
+write_dataframe(outputs.summary, database.run_sql_file(con, inputs.summary_sql))

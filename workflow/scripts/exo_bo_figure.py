@@ -7,5 +7,5 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o = snakemake.input, snakemake.output
-figures.save(figures.bo_history(pl.read_parquet(i.history).to_dicts()), o.png, o.pdf)
+inputs, outputs = snakemake.input, snakemake.output
+figures.save(figures.bo_history(pl.read_parquet(inputs.history).to_dicts()), outputs.png, outputs.pdf)

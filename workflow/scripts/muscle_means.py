@@ -6,5 +6,5 @@ from hbc.records import write_parquet
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-i = snakemake.input
-write_parquet(snakemake.output[0], shard_means(i.trials, i.frames, snakemake.params.settle))
+inputs = snakemake.input
+write_parquet(snakemake.output[0], shard_means(inputs.trials, inputs.frames, snakemake.params.settle))

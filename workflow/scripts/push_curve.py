@@ -14,23 +14,24 @@ from hbc.records import file_metadata, write_dataframe
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-i, o, p = snakemake.input, snakemake.output, snakemake.params
-levels = {r["condition"]: r for r in json.loads(p.levels)}
-con = database.connect(i.trials, [], i.muscles)
-outcomes = database.run_sql_file(con, i.sql, {"conditions": list(levels)}).to_dicts()
+inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
+levels = {r["condition"]: r for r in json.loads(params.levels)}
+con = database.connect(inputs.trials, [], inputs.muscles)
+outcomes = database.run_sql_file(con, inputs.sql, {"conditions": list(levels)}).to_dicts()
 trials = [{**levels[r["condition"]], "seed": r["seed"], "stood": r["outcome"] == "stood"} for r in outcomes]
 rates, fits = level_rates(trials), fit_curves(trials)
-write_dataframe(o.rates, pl.DataFrame(rates))
-write_dataframe(o.fits, pl.DataFrame(fits, schema_overrides={c: pl.Float64 for c in
+write_dataframe(outputs.rates, pl.DataFrame(rates))
+write_dataframe(outputs.fits, pl.DataFrame(fits, schema_overrides={c: pl.Float64 for c in
                                                            ("threshold", "ci_low", "ci_high", "p_value", "slope")}))
-figures.save(figures.push_curves(rates, fits), o.png, o.pdf)
+figures.save(figures.push_curves(rates, fits), outputs.png, outputs.pdf)
 
-groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
+groups = muscle_groups(file_metadata(inputs.muscles[0])["muscles"], load_profile_file(params.model)["muscles"],
                        {"glutei": [(g, side) for g in muscle_means.GLUTEI for side in ("left", "right")]})
 rows = []
 for period in muscle_means.PUSH_PERIODS:
-    found = muscle_means.query(con, i.muscles_sql, groups, period, list(levels), stood_only=False)
+    found = muscle_means.query(con, inputs.muscles_sql, groups, period, list(levels), stood_only=False)
     rows += [{**levels[r["condition"]], "seed": int(r["trial_id"].rsplit("/", 1)[1]), "period": period,
               "glutei": r["mean"]} for r in group_means(found, groups, "mean_activation")]
 types = {"str": pl.String, "float": pl.Float64, "int": pl.Int64}
-write_dataframe(o.glutei, pl.DataFrame(glutei_pairs(rows), schema={c: types[t] for c, t in GLUTEI_COLUMNS.items()}))
+write_dataframe(outputs.glutei,
+                pl.DataFrame(glutei_pairs(rows), schema={c: types[t] for c, t in GLUTEI_COLUMNS.items()}))

@@ -10,14 +10,14 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o, p = snakemake.input, snakemake.output, snakemake.params
-groups = muscle_groups(file_metadata(i.muscles[0])["muscles"], load_profile_file(p.model)["muscles"],
+inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
+groups = muscle_groups(file_metadata(inputs.muscles[0])["muscles"], load_profile_file(params.model)["muscles"],
                        {"left": [("rectus_femoris", "left")], "right": [("rectus_femoris", "right")]})
-con = database.connect(i.trials, [], i.muscles)
-rows = muscle_means.query(con, i.sql, groups, "standing", p.conditions, stood_only=True)
+con = database.connect(inputs.trials, [], inputs.muscles)
+rows = muscle_means.query(con, inputs.sql, groups, "standing", params.conditions, stood_only=True)
 table = [
     {"condition": r["condition"], "trial_id": r["trial_id"], "side": r["name"], "mean_force": r["mean"]}
     for r in group_means(rows, groups, "mean_force")
 ]
-write_dataframe(o.data, pl.DataFrame(table, schema_overrides={"mean_force": pl.Float64}))
-figures.save(figures.muscle_forces(table, "rectus_femoris"), o.png, o.pdf)
+write_dataframe(outputs.data, pl.DataFrame(table, schema_overrides={"mean_force": pl.Float64}))
+figures.save(figures.muscle_forces(table, "rectus_femoris"), outputs.png, outputs.pdf)

@@ -13,13 +13,14 @@ from hbc.render import load_trial_from, render, view_of
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-i, o, p = snakemake.input, snakemake.output, snakemake.params
-con = connect(i.trials, i.frames)
-for name, pick in p.picks.items():
+inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
+con = connect(inputs.trials, inputs.frames)
+for name, pick in params.picks.items():
     trial = load_trial_from(con, Path(pick["sql"]).read_text(), pick["params"])
-    model, profile, _ = build(trial.row["model"], p.model_path)
+    model, profile, _ = build(trial.row["model"], params.model_path)
     changed = pick.get("muscles") and trial.changes.get("muscle_force_scale")
     view = view_of(trial, "all" if changed else "none")
     at = trial.row.get(pick["at"]) if pick.get("at") else None
-    render(trial, model, profile, o[name], view, at=at, log=sys.stderr)
-    print(f"{name}: {trial.row['trial_id']} at {at if at is not None else 'the end'} -> {o[name]}", file=sys.stderr)
+    render(trial, model, profile, outputs[name], view, at=at, log=sys.stderr)
+    print(f"{name}: {trial.row['trial_id']} at {at if at is not None else 'the end'} -> {outputs[name]}",
+          file=sys.stderr)

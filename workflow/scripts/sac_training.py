@@ -7,5 +7,6 @@ from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
 
-i, o = snakemake.input, snakemake.output
-figures.save(figures.training_curve({agent: pl.read_csv(path).to_dicts() for agent, path in i.items()}), o.png, o.pdf)
+inputs, outputs = snakemake.input, snakemake.output
+curves = {agent: pl.read_csv(path).to_dicts() for agent, path in inputs.items()}
+figures.save(figures.training_curve(curves), outputs.png, outputs.pdf)

@@ -12,11 +12,11 @@ from hbc.trial_setup import prepare
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals())
-p, i, o = snakemake.params, snakemake.input, snakemake.output
-setup = prepare(p.model, values=json.loads(p.settings), model_path=p.model_path)
+params, inputs, outputs = snakemake.params, snakemake.input, snakemake.output
+setup = prepare(params.model, values=json.loads(params.settings), model_path=params.model_path)
 dynsyn = snakemake.wildcards.agent == "dynsyn"
-options = {"groups": read_groups(i.groups, setup.model),
-           "dynsyn": DynSynSettings.from_spec(json.loads(p.dynsyn))} if dynsyn else {}
-done = train_sac(setup, SacSettings.from_spec(json.loads(p.sac)), o.policy, o.curve, log=sys.stderr,
-                 checkpoint=Path(o.policy).with_suffix(".checkpoint"), **options)
+options = {"groups": read_groups(inputs.groups, setup.model),
+           "dynsyn": DynSynSettings.from_spec(json.loads(params.dynsyn))} if dynsyn else {}
+done = train_sac(setup, SacSettings.from_spec(json.loads(params.sac)), outputs.policy, outputs.curve, log=sys.stderr,
+                 checkpoint=Path(outputs.policy).with_suffix(".checkpoint"), **options)
 print(f"trained: {done}", file=sys.stderr)

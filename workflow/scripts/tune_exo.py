@@ -6,5 +6,6 @@ from hbc.exo_tuning import tune_study
 from hbc.workflow_script import job_of
 
 snakemake = job_of(globals(), append=True)  # a resumed tuning keeps its log
-p, o = snakemake.params, snakemake.output
-tune_study(p.model, p.model_path, p.tuning, p.settings, o.best, o.history, workers=snakemake.threads, log=sys.stderr)
+params, outputs = snakemake.params, snakemake.output
+tune_study(params.model, params.model_path, params.tuning, params.settings, outputs.best, outputs.history,
+           workers=snakemake.threads, log=sys.stderr)
