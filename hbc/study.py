@@ -107,35 +107,59 @@ def quiet_conditions(study: dict) -> list[str]:
 
 def check_study(study: dict, config_files=()) -> dict:
     """Everything about a study config that would fail only once its jobs run, checked before
-    any job starts (ConfigError, one line). Returns the model's raw profile."""
-    from .config import merged, read_yaml
-    from .model import contact_options, load_model, model_xml_path
+    any job starts (ConfigError, one line), one section at a time. Returns the model's raw
+    profile."""
+    from .config import read_yaml
     from .profile import load_profile_file
-    from .trial_setup import check_step_multiples
 
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
         read_yaml(path, "study config")
-    conditions = study["conditions"]
+    _check_condition_names(study["conditions"])
+    _check_numbers(study)
+    _check_analysis(study)
+    raw = load_profile_file(study["model"])
+    exo = study.get("exoskeleton")
+    if exo:  # named as the config writes it, before the conditions that take it
+        Exoskeleton.from_spec("exoskeleton.device", exo.get("device") or {})
+    muscle_names, body_names = _check_conditions(study, raw)
+    if exo:
+        _check_exoskeleton(exo, study["conditions"])
+    for name in (study.get("baselines") or {}).get("controllers", []):
+        check_name(name, "controller in baselines.controllers")
+    _check_model_names(study, raw, muscle_names, body_names)
+    return raw
+
+
+def _check_condition_names(conditions: dict) -> None:
     for name in conditions:  # YAML reads `1:` and `true:` as a number and a boolean
         if not (isinstance(name, str) and CONDITION_NAME.fullmatch(name)):
             typed = str(name).lower() if isinstance(name, bool) else name
             raise ConfigError(f"bad condition name {name!r}: must be text of letters, digits, _ and - "
                               f"(quote it in YAML: '{typed}':)")
-    _check_numbers(study)
+
+
+def _check_analysis(study: dict) -> None:
+    conditions = study["conditions"]
     if reference_condition(study) not in conditions:
         raise ConfigError(f"analysis.reference_condition: no condition named {reference_condition(study)!r}")
     for c in quiet_conditions(study):
         if c not in conditions:
             raise ConfigError(f"analysis.quiet_conditions: no condition named {c!r}")
-    raw = load_profile_file(study["model"])
+
+
+def _check_conditions(study: dict, raw: dict) -> tuple[set, set]:
+    """Each condition's settings, muscles and pushes; returns the (condition, muscle) and
+    (condition, body) names that only the model can confirm."""
+    from .config import merged
+    from .model import contact_options, model_xml_path
+    from .trial_setup import check_step_multiples
+
     xml = model_xml_path(raw, study.get("model_path"))
     contact_options(raw)
     timestep = mujoco.MjSpec.from_file(str(xml)).option.timestep  # parsed, not compiled
     exo = study.get("exoskeleton")
-    if exo:  # named as the config writes it, before the conditions that take it
-        Exoskeleton.from_spec("exoskeleton.device", exo.get("device") or {})
     muscle_names, body_names = set(), set()
-    for name, spec in conditions.items():
+    for name, spec in study["conditions"].items():
         check_step_multiples(effective_config(raw.get("settings"), merged(study.get("settings"), spec.get("settings"))),
                              timestep)
         if spec.get("exo") == "optimised":
@@ -157,22 +181,25 @@ def check_study(study: dict, config_files=()) -> dict:
                                   f"(duration {duration} s)")
             if condition.push.body not in ("pelvis", "head"):
                 body_names.add((name, condition.push.body))
-    if exo:
-        _check_exoskeleton(exo, conditions)
-    for name in (study.get("baselines") or {}).get("controllers", []):
-        check_name(name, "controller in baselines.controllers")
-    if muscle_names or body_names:  # names only the model knows
-        model = load_model(study["model"], study.get("model_path"))
-        actuators = {model.actuator(i).name for i in range(model.nu)}
-        bodies = {model.body(i).name for i in range(model.nbody)}
-        for name, key in sorted(muscle_names):
-            if key not in actuators:
-                hint = f" (a muscle group needs its side: {key}.left or {key}.right)" if key in raw["muscles"] else ""
-                raise ConfigError(f"conditions.{name}.muscle_force_scale: the model has no muscle {key!r}{hint}")
-        for name, body in sorted(body_names):
-            if body not in bodies:
-                raise ConfigError(f"conditions.{name}.push.body: the model has no body {body!r} (or use pelvis, head)")
-    return raw
+    return muscle_names, body_names
+
+
+def _check_model_names(study: dict, raw: dict, muscle_names: set, body_names: set) -> None:
+    """Muscles and bodies the conditions name, against the model (loaded only if needed)."""
+    from .model import load_model
+
+    if not (muscle_names or body_names):
+        return
+    model = load_model(study["model"], study.get("model_path"))
+    actuators = {model.actuator(i).name for i in range(model.nu)}
+    bodies = {model.body(i).name for i in range(model.nbody)}
+    for name, key in sorted(muscle_names):
+        if key not in actuators:
+            hint = f" (a muscle group needs its side: {key}.left or {key}.right)" if key in raw["muscles"] else ""
+            raise ConfigError(f"conditions.{name}.muscle_force_scale: the model has no muscle {key!r}{hint}")
+    for name, body in sorted(body_names):
+        if body not in bodies:
+            raise ConfigError(f"conditions.{name}.push.body: the model has no body {body!r} (or use pelvis, head)")
 
 
 CONDITION_NAME = re.compile(r"[A-Za-z0-9_-]+")
