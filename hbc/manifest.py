@@ -80,21 +80,26 @@ class ResultFiles:
             self.problems.append(f"no study plan ({self.results / PLAN_FILE}; the workflow writes it)")
             self.files = {kind: present[kind] for kind in kinds}
             return
-        missing, extra, stale = [], [], []
+        missing, extra, stale, unreadable = [], [], [], []
         for kind in KINDS:
             planned = {f: want for f, want in plan["files"].items() if f.split("/", 1)[0] == kind}
             extra += [f for f in present[kind] if f not in planned]
             missing += [f for f in sorted(planned) if f not in present[kind]]
             good = []
             for f in sorted(set(planned) & set(present[kind])):
-                meta = checked_metadata(self.results / f)
+                try:
+                    meta = checked_metadata(self.results / f)
+                except HbcError:  # a footer that cannot be read (a truncated write)
+                    unreadable.append(f)
+                    continue
                 if any(meta.get(k) != v for k, v in planned[f].items()):
                     stale.append(f)
                 else:
                     good.append(f)
             if kind in kinds:
                 self.files[kind] = good
-        for what, names in (("missing", missing), ("not in the plan", extra), ("from another config or code", stale)):
+        for what, names in (("missing", missing), ("not in the plan", extra), ("from another config or code", stale),
+                            ("unreadable", unreadable)):
             if names:
                 more = f" and {len(names) - 1} more" if len(names) > 1 else ""
                 self.problems.append(f"{len(names)} shard file{'s' if len(names) > 1 else ''} {what} ({names[0]}{more})")

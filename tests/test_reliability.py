@@ -71,6 +71,15 @@ def test_extra_and_stale_shards_are_refused(tmp_path):
         database.connect_results(results)
 
 
+def test_a_truncated_shard_is_named_and_left_out_of_a_partial_read(tmp_path):
+    results = _results(tmp_path)
+    shard = results / "trials/condition=injured/shard-0.parquet"
+    shard.write_bytes(shard.read_bytes()[:-100])
+    with pytest.raises(HbcError, match=r"1 shard file unreadable \(trials/condition=injured/shard-0.parquet\)"):
+        database.connect_results(results)
+    assert database.connect_results(results, partial=True).sql("SELECT count(*) FROM trials").fetchall() == [(3,)]
+
+
 def test_a_folder_without_its_plan_is_refused_unless_partial(tmp_path):
     results = _results(tmp_path)
     (results / manifest.PLAN_FILE).unlink()
