@@ -16,7 +16,7 @@ if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
 from .config import apply_overrides, config_from_dict, read_yaml  # noqa: E402
 from .controllers import CONTROLLERS  # noqa: E402
 from .errors import HbcError  # noqa: E402
-from .limits import check_range  # noqa: E402
+from .limits import QUERY_MEMORY_MB, QUERY_TIMEOUT, check_range  # noqa: E402
 
 
 def _config(args):
@@ -36,8 +36,6 @@ def _common(p):
 
 
 def parser() -> argparse.ArgumentParser:
-    from .database import QUERY_MEMORY_MB, QUERY_TIMEOUT
-
     ap = argparse.ArgumentParser(prog="hbc", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
     s = sub.add_parser("simulate", help="run one seeded trial and write it as Parquet")

@@ -15,6 +15,7 @@ from pathlib import Path
 import duckdb
 
 from .errors import HbcError
+from .limits import QUERY_MEMORY_MB, QUERY_TIMEOUT
 from .manifest import ResultFiles, rebuild_hint
 from .records import atomic_write, verify_parquet
 
@@ -63,18 +64,25 @@ def connect_results(results: str | Path = "results", partial: bool = False) -> d
     files = result_files(results, partial)
     muscles = files.paths("muscles")
     con = connect(files.paths("trials"), files.paths("frames"), muscles or None)
-    claims = Path(results) / "tables" / "claims.csv"
-    if claims.is_file():  # the claims table, once the workflow has written it
-        con.execute(f"CREATE VIEW claims AS SELECT * FROM read_csv({_source(claims)}, header = true)")
+    add_claims_view(con, Path(results) / CLAIMS)
     return con
 
 
-def result_files(results: str | Path, partial: bool = False, flag: str = "--partial") -> ResultFiles:
+CLAIMS = "tables/claims.csv"  # under the results folder
+
+
+def add_claims_view(con: duckdb.DuckDBPyConnection, claims: Path) -> None:
+    """The claims table as the view `claims`, once the workflow has written it."""
+    if claims.is_file():
+        con.execute(f"CREATE VIEW claims AS SELECT * FROM read_csv({_source(claims)}, header = true)")
+
+
+def result_files(results: str | Path, partial: bool = False) -> ResultFiles:
     results = Path(results)
     if not any((results / "trials").glob("**/*.parquet")):
         raise HbcError(f"no trials shards under {results / 'trials'} (run the workflow first: snakemake --cores 2)")
     files = ResultFiles(results)
-    files.check(partial, flag)
+    files.check(partial)
     if partial and files.problems:
         print(f"hbc: partial: {'; '.join(files.problems)}", file=sys.stderr)
     for kind in ("trials", "frames"):
@@ -140,15 +148,14 @@ def referenced_kinds(sql: str) -> set[str]:
     con = duckdb.connect()
     tree = json.loads(con.sql("SELECT json_serialize_sql($q)", params={"q": sql}).fetchall()[0][0])
     if tree.get("error"):  # a statement the serialiser does not cover: judged by its words
-        words = set(re.findall(r"[a-z_]+", sql.lower()))
-        hidden = sorted(words & HIDDEN_FUNCTIONS)
-        if hidden:
-            raise HbcError(f"query refused: {hidden[0]}() is not available here (it shows the machine's paths)")
-        return {kind for name in words for kind in VIEW_FILES.get(name, ())}
-    hidden = sorted(set(map(str.lower, _names(tree, "function_name"))) & HIDDEN_FUNCTIONS)
+        functions = tables = set(re.findall(r"[a-z_]+", sql.lower()))
+    else:
+        functions = {name.lower() for name in _names(tree, "function_name")}
+        tables = {name.lower() for name in _names(tree, "table_name")}
+    hidden = sorted(functions & HIDDEN_FUNCTIONS)
     if hidden:
         raise HbcError(f"query refused: {hidden[0]}() is not available here (it shows the machine's paths)")
-    return {kind for name in _names(tree, "table_name") for kind in VIEW_FILES.get(name.lower(), ())}
+    return {kind for name in tables for kind in VIEW_FILES.get(name, ())}
 
 
 def lock_down(con: duckdb.DuckDBPyConnection, memory_limit_mb: int) -> None:
@@ -180,10 +187,6 @@ def _stop(con: duckdb.DuckDBPyConnection, worker: threading.Thread) -> None:
         worker.join(0.1)
 
 
-QUERY_TIMEOUT = 300.0  # s
-QUERY_MEMORY_MB = 4096
-
-
 def query(sql: str, results: str | Path = "results", emit=None, *, partial: bool = False,
           timeout: float = QUERY_TIMEOUT, memory_limit_mb: int = QUERY_MEMORY_MB) -> None:
     """A read-only query over the study's views: one SELECT-like statement, reading nothing
@@ -199,8 +202,7 @@ def query(sql: str, results: str | Path = "results", emit=None, *, partial: bool
     with _working_directory(results):
         con = duckdb.connect()
         create_views(con, files.files["trials"], files.files["frames"], files.files.get("muscles") or None)
-        if Path("tables/claims.csv").is_file():
-            con.execute("CREATE VIEW claims AS SELECT * FROM read_csv('tables/claims.csv', header = true)")
+        add_claims_view(con, Path(CLAIMS))
         lock_down(con, memory_limit_mb)
         outcome = {}
 

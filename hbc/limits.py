@@ -18,6 +18,8 @@ from .errors import ConfigError, HbcError
 # heels and toes come into contact and the CoM comes over the support polygon); a shorter
 # trial would be judged a fall at 0 s
 MIN_DURATION = 0.05
+QUERY_TIMEOUT = 300.0  # s, hbc query's default
+QUERY_MEMORY_MB = 4096  # hbc query's default
 
 # kind -> (low, high, low_inclusive, unit)
 RANGES: dict[str, tuple[float, float, bool, str]] = {
@@ -60,6 +62,7 @@ RANGES: dict[str, tuple[float, float, bool, str]] = {
     "torque": (0.0, 1000.0, True, "N·m"),
     "angle": (0.0, 3.15, True, "rad"),
     "share": (0.0, 1.0, True, ""),
+    "positive_share": (0.0, 1.0, False, ""),
     "query_memory_mb": (64, 1 << 20, True, "MB"),
 }
 

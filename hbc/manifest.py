@@ -104,13 +104,12 @@ class ResultFiles:
                 more = f" and {len(names) - 1} more" if len(names) > 1 else ""
                 self.problems.append(f"{len(names)} shard file{'s' if len(names) > 1 else ''} {what} ({names[0]}{more})")
 
-    def check(self, partial: bool = False, flag: str | None = "--partial") -> None:
+    def check(self, partial: bool = False) -> None:
         """HbcError (one line) unless the folder matches its plan or partial is asked for
-        (flag: the option that asks for it, named in the message)."""
+        (every reader of a results folder takes --partial)."""
         if self.problems and not partial:
-            also = f" (or read what is there with {flag})" if flag else ""
             raise HbcError(f"{self.results} does not match its study plan: {'; '.join(self.problems)}. "
-                           f"Rebuild it: {self.command}{also}")
+                           f"Rebuild it: {self.command} (or read what is there with --partial)")
 
     def paths(self, kind: str) -> list[Path]:
         return [self.results / f for f in self.files.get(kind, [])]

@@ -15,7 +15,7 @@ import pyarrow as pa
 
 from . import controllers, records
 from .errors import HbcError
-from .limits import MIN_DURATION, RANGES, check_disk, frames_megabytes
+from .limits import check_disk, check_range, frames_megabytes
 from .summary import frame_metadata, summarise
 from .trial import Progress, TrialResult, run_trial
 from .trial_setup import TrialSetup
@@ -78,10 +78,7 @@ SEED_MAX = 2**63 - 1  # seeds are stored as int64
 
 
 def check_duration(duration: float) -> None:
-    longest = RANGES["duration"][1]
-    if not (np.isfinite(duration) and MIN_DURATION <= duration <= longest):
-        raise HbcError(f"bad value --duration {duration}: must be a finite number of seconds in [{MIN_DURATION}, "
-                       f"{longest:g}] (the body settles onto the floor over its first ~30 ms)")
+    check_range("--duration", duration, "duration", error=HbcError)
 
 
 def check_seed(seed: int) -> None:

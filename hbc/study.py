@@ -227,13 +227,10 @@ def _check_numbers(study: dict) -> None:
     for name, spec in conditions.items():
         check_range(f"conditions.{name}.trials", spec.get("trials", 0), "trials", label=bad)
     analysis = study.get("analysis") or {}
-    for key, kind in (("settle_time", "time"),):
+    for key, kind in (("settle_time", "time"), ("balance_region_mass", "positive_share"),
+                      ("balance_region_bin", "positive_share")):
         if key in analysis:
             check_range(f"analysis.{key}", analysis[key], kind, label=bad)
-    for key in ("balance_region_mass", "balance_region_bin"):
-        if key in analysis and not (isinstance(analysis[key], (int, float)) and math.isfinite(analysis[key])
-                                    and 0 < analysis[key] <= 1):
-            raise ConfigError(f"{bad} analysis.{key}={analysis[key]!r}: must be a finite number in (0, 1]")
     tuning = (study.get("exoskeleton") or {}).get("tuning")
     if tuning:
         check_range("exoskeleton.tuning.duration", tuning["duration"], "evaluation_duration", label=bad)
@@ -244,13 +241,11 @@ def _check_numbers(study: dict) -> None:
         check_range("exoskeleton.tuning.workers", tuning.get("workers", 1), "workers", label=bad)
     if study.get("push_curve"):
         check_range("push_curve.time", study["push_curve"].get("time", 1.0), "time", label=bad)
-    sim_seconds = sum(float(spec.get("duration", study["duration"])) * int(spec.get("trials", 0))
-                      for spec in conditions.values())
-    stored = merged_stored_frame_rate(study)
-    check_disk("results", frames_megabytes(study["model"], sim_seconds, stored), "the study")
+    sim_seconds = sum(condition_duration(study, name) * int(spec.get("trials", 0)) for name, spec in conditions.items())
+    check_disk("results", frames_megabytes(study["model"], sim_seconds, _stored_frame_rate(study)), "the study")
 
 
-def merged_stored_frame_rate(study: dict) -> float:
+def _stored_frame_rate(study: dict) -> float:
     """The frames' stored rate of a study: the most any condition stores (500 Hz by default)."""
     rates = [((study.get("settings") or {}) | (spec.get("settings") or {})).get("stored_frame_rate")
              for spec in study["conditions"].values()]

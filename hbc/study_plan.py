@@ -49,7 +49,6 @@ class StudyPlan:
         snakemake command the run was started with (run_command), for the hints."""
         config = with_push_curve(config)  # the push_curve section's conditions, as any other
         self.config = config
-        self.command = command
         self.profile = check_study(config, config_files)  # the model's raw profile
         self.model_name = self.profile.get("name", config["model"])
         self.shards = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
