@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor
 from rows import append_rows, seed_list
 
 
-def one(model, model_path, seed, duration, overrides, condition, profile_path=None):
+def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None):
     import json
     import time
 
@@ -28,7 +28,11 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     setup = prepare(model, condition_from_spec("condition", json.loads(condition)) if condition else None,
                     apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
     cpu = time.process_time()
-    row = run_seeds(setup, [seed], duration)[0]
+    frames_out = None
+    if frames_dir:
+        tag = os.path.splitext(os.path.basename(profile_path))[0] if profile_path else "default"
+        frames_out = os.path.join(frames_dir, f"{model}-{tag}-seed{seed}.parquet")
+    row = run_seeds(setup, [seed], duration, frames_out=frames_out)[0]
     cpu = time.process_time() - cpu
     out = {k: row[k] for k in ("model", "condition", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
                                "contact_body_part", "foot_slip", "foot_step", "foot_steps", "foot_slide",
@@ -51,11 +55,14 @@ def main():
                     '\'{"push": {"times": [1.0], "force": 90, "duration": 0.2}}\' (default: healthy)')
     ap.add_argument("--profile", help="a profile YAML of your own (e.g. other contact settings)")
     ap.add_argument("--out", default="results/standing_rate.csv")
+    ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
     a = ap.parse_args()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+    if a.frames:
+        os.makedirs(a.frames, exist_ok=True)
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile) for s in seeds]
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] == "stood" for r in rows)
