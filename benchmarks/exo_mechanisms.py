@@ -3,7 +3,7 @@
 python benchmarks/exo_mechanisms.py --variant none --variant tuned='{"kp_e": 118.5, ...}' \
     --seeds 1-20 --force 102.5 --out exo_mechanisms.csv
 
-Each variant is `none` (no device) or NAME=JSON, an exoskeleton spec (hbc/exo.py: gains,
+Each variant is `none` (no device) or NAME=JSON, an exoskeleton spec (hbc/model/device.py: gains,
 torque_limit, tilt_sigma, tilt_range). Every variant gets the same seeds and the same single
 push (forward, where the body faces, at --time for --push-duration s). Per trial, besides the
 outcome and standing time, from the recorded frames between the push and the fall onset (or
@@ -46,11 +46,11 @@ def parse_variant(text: str) -> tuple[str, dict | None]:
 def one(model, model_path, name, exo, push, seed, duration, overrides):
     import numpy as np
 
-    from hbc.config import apply_overrides
-    from hbc.runner import run_seed
-    from hbc.study import condition_from_spec
-    from hbc.summary import summarise
-    from hbc.trial_setup import prepare
+    from hbc.core.config import apply_overrides
+    from hbc.study.design import condition_from_spec
+    from hbc.study.runner import run_seed
+    from hbc.trial.setup import prepare
+    from hbc.trial.summary import summarise
 
     spec = {"push": push, **({"exo": exo} if exo is not None else {})}
     setup = prepare(model, condition_from_spec(name, spec), apply_overrides({"planner": {"threads": 1}}, overrides),

@@ -17,9 +17,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from hbc import database  # noqa: E402
-from hbc.errors import HbcError  # noqa: E402
-from hbc.events import slips_and_steps  # noqa: E402
+from hbc.core.errors import HbcError  # noqa: E402
+from hbc.records import database  # noqa: E402
+from hbc.trial.events import slips_and_steps  # noqa: E402
+
 from rows import write_rows  # noqa: E402
 
 SQL = """

@@ -4,7 +4,7 @@ budget, evaluated on the same seeded start states (standing time to a limit).
 python benchmarks/learned_baselines.py --timesteps 4000 --trials 4 --duration 10 --out learned.csv
 
 Trains each agent in its own process (--jobs 2 runs them side by side), then evaluates each
-policy on the baseline seeds of the default study (hbc.study.trial_seed(base_seed,
+policy on the baseline seeds of the default study (hbc.study.design.trial_seed(base_seed,
 "baseline", i)). One row per agent and seed; the training curves are written beside --out.
 A training stopped part way goes on from its checkpoint (beside --out) when the same command
 runs again, so a budget of hours can run in pieces. The policy on the way is kept every
@@ -22,10 +22,11 @@ from rows import write_rows
 
 
 def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir, snapshot_every):
-    from hbc.baselines import evaluate
-    from hbc.dynsyn import DynSynSettings, build_groups, read_groups
-    from hbc.rl import SacSettings, train_sac
-    from hbc.trial_setup import prepare
+    from hbc.baselines.dynsyn import DynSynSettings, build_groups, read_groups
+    from hbc.baselines.sac_settings import SacSettings
+    from hbc.baselines.training import train_sac
+    from hbc.study.baselines import evaluate
+    from hbc.trial.setup import prepare
 
     setup = prepare(model, model_path=model_path)
     sac = SacSettings.from_spec(sac_spec)
@@ -86,7 +87,7 @@ def main():
     a = ap.parse_args()
     if a.snapshot_every < 1:
         ap.error(f"--snapshot-every {a.snapshot_every}: expected a positive number of decisions")
-    from hbc.study import trial_seed
+    from hbc.study.design import trial_seed
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
     sac = {"timesteps": a.timesteps, "learning_starts": a.learning_starts, "episode_seconds": a.episode_seconds}
@@ -95,8 +96,8 @@ def main():
                               ("gradient_steps", a.gradient_steps), ("learning_rate", a.learning_rate),
                               ("learning_rate_schedule", a.learning_rate_schedule), ("net_arch", a.net_arch),
                               ("normalize_observations", a.normalize_observations)] if v is not None}
-    from hbc.errors import ConfigError
-    from hbc.rl import SacSettings
+    from hbc.baselines.sac_settings import SacSettings
+    from hbc.core.errors import ConfigError
 
     try:
         SacSettings.from_spec(sac)

@@ -4,7 +4,7 @@ training (train_sac's `snapshots`, named <agent>_<decisions>.zip) or its checkpo
 
 python benchmarks/learning_curve.py RUN/snapshots/*.zip RUN/sac.checkpoint --trials 20 --duration 60 --out curve.csv
 
-The seeds are the default study's baseline seeds (hbc.study.trial_seed(base_seed, "baseline",
+The seeds are the default study's baseline seeds (hbc.study.design.trial_seed(base_seed, "baseline",
 i)), as in learned_baselines.py, so the rows pair with its final policies' by seed. One row per
 policy and seed, appended to --out as it finishes. With --training-curves DIR, each checkpoint's
 training curve so far (one row per episode: its decisions, return and seconds) is written there
@@ -29,8 +29,8 @@ def agent_and_decisions(path: Path) -> tuple[str, int | None]:
 
 
 def one(path, agent, decisions, model, model_path, seed, duration, action_map):
-    from hbc.baselines import evaluate
-    from hbc.rl import SacSettings
+    from hbc.baselines.sac_settings import SacSettings
+    from hbc.study.baselines import evaluate
 
     with tempfile.TemporaryDirectory() as tmp:
         rows = evaluate(agent, model, model_path, [seed], duration, None, Path(tmp) / "trials.parquet", policy=path,
@@ -56,8 +56,8 @@ def main():
     a = ap.parse_args()
     if a.training_curves is not None and not a.training_curves.is_dir():
         ap.error(f"--training-curves {a.training_curves}: no such folder")
-    from hbc.rl import policy_from_checkpoint
-    from hbc.study import trial_seed
+    from hbc.baselines.checkpoints import policy_from_checkpoint
+    from hbc.study.design import trial_seed
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
     with tempfile.TemporaryDirectory() as tmp:

@@ -8,13 +8,13 @@ python benchmarks/learning_curve_stats.py docs/measurements/learning_curve_myofu
 The curve's rows are learning_curve.py's (agent, decisions, seed, outcome, standing_time); the
 reference rows are any with agent, seed and standing_time, of which those whose agent is named by
 --against are used. Every comparison pairs by evaluation seed: the mean difference, its bootstrap
-interval and Wilcoxon's signed-rank p (hbc.claims.paired_difference). "Pooled" is, per seed, the
+interval and Wilcoxon's signed-rank p (hbc.analysis.claims.paired_difference). "Pooled" is, per seed, the
 mean standing time over the agent's snapshots at --pool-from decisions or more, so one
 comparison stands for the end of training rather than for one snapshot of it; with two agents,
 their pooled times are compared with each other too. One row per comparison, to --out and, as
 a line, to the terminal. --figure draws the snapshots' medians and quartiles beside the
 reference controllers' medians, and each snapshot's difference from the first --against with its
-interval (hbc.figures.learning_curve).
+interval (hbc.analysis.figures.learning_curve).
 """
 
 import argparse
@@ -36,7 +36,7 @@ def reference_times(reference: list[dict], against: list[str]) -> dict[str, dict
 
 
 def comparisons(curve: list[dict], reference: list[dict], against: list[str], pool_from: int | None) -> list[dict]:
-    from hbc.claims import paired_difference
+    from hbc.analysis.claims import paired_difference
 
     refs = reference_times(reference, against)
     out, pooled_of = [], {}
@@ -98,7 +98,7 @@ def main():
     if a.out:
         write_rows(a.out, rows)
     if a.figure:
-        from hbc import figures
+        from hbc.analysis import figures
 
         medians = {name: float(np.median(list(t.values()))) for name, t in reference_times(reference, a.against).items()}
         figures.save(figures.learning_curve(curve, rows, medians, a.against[0]), a.figure)

@@ -17,15 +17,16 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from hbc import controllers, planner  # noqa: E402
-from hbc.config import apply_overrides  # noqa: E402
-from hbc.trial import run_trial  # noqa: E402
-from hbc.trial_setup import prepare  # noqa: E402
+from hbc.control import mppi  # noqa: E402
+from hbc.core.config import apply_overrides  # noqa: E402
+from hbc.study import registry  # noqa: E402
+from hbc.trial.loop import run_trial  # noqa: E402
+from hbc.trial.setup import prepare  # noqa: E402
 
 
 def measure(model: str, seed: int, duration: float, setting: str | None, model_path: str | None = None) -> dict:
     plans = []
-    update = planner.MPPI.update
+    update = mppi.MPPI.update
 
     def recording(self, z, costs):
         out = update(self, z, costs)
@@ -36,13 +37,13 @@ def measure(model: str, seed: int, duration: float, setting: str | None, model_p
             plans.append((out[3].max(), costs[0] <= finite[0], finite[1] - finite[0], finite[2] - finite[0], step))
         return out
 
-    planner.MPPI.update = recording
+    mppi.MPPI.update = recording
     try:
         values = apply_overrides({}, ["planner.threads=1"] + ([setting] if setting else []))
         setup = prepare(model, values=values, model_path=model_path)
-        run_trial(setup, controllers.make("hbc", setup), seed, duration)
+        run_trial(setup, registry.make("hbc", setup), seed, duration)
     finally:
-        planner.MPPI.update = update
+        mppi.MPPI.update = update
     a = np.array(plans, dtype=float)
     return {"setting": setting or "defaults", "plans": len(a),
             "top_weight_median": float(np.median(a[:, 0])), "top_weight_over_0.9": float(np.mean(a[:, 0] > 0.9)),

@@ -15,7 +15,8 @@ import sys
 
 from scipy import stats
 
-from hbc.analysis import paired_outcomes, wilson
+from hbc.analysis.statistics import paired_outcomes, wilson
+
 from rows import seed_list
 
 

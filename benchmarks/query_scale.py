@@ -7,12 +7,12 @@ python benchmarks/query_scale.py --source . --out /path/with/space --trials 4500
    under new trial ids (copy k's seeds offset by k × 2**32, so healthy and injured replicas
    stay paired by seed) until the conditions hold about --trials trials, laid out
    as the study config `<out>/config/scale.yaml` plans its shards. Frames are written as the
-   pipeline writes them (hbc/records.py), all columns. The workflow (Snakefile, rules,
+   pipeline writes them (hbc/records/tables.py), all columns. The workflow (Snakefile, rules,
    scripts, SQL) is this checkout's, so a change to it is measured on the same data.
 2. Time, one after another: the page-checksum check of every shard (once per file version,
-   hbc/records.py); the per-trial muscle means of every shard (rule muscle_means, one job per
+   hbc/records/tables.py); the per-trial muscle means of every shard (rule muscle_means, one job per
    shard, --jobs processes; done once per shard, as Snakemake would); what every `hbc query`
-   adds before it reads (each shard file against the dataset's study plan, hbc/manifest.py,
+   adds before it reads (each shard file against the dataset's study plan, hbc/records/manifest.py,
    and the marks of the files already checked whole); then each analysis rule
    of the workflow as Snakemake runs it (`snakemake <rule> --forcerun <rule> --allowed-rules
    <rule>`: that job alone, on the replicated shards), and `hbc query` over the views. A rule's
@@ -58,10 +58,10 @@ def replicate(job):
     import pyarrow as pa
     import pyarrow.compute as pc
 
-    from hbc import records
+    from hbc.records import tables
 
     src_trials, src_frames, copies, out_trials, out_frames = job
-    trials, frames = records.read_table(src_trials), records.read_table(src_frames)
+    trials, frames = tables.read_table(src_trials), tables.read_table(src_frames)
     t_parts, f_parts = [], []
     for k in copies:
         # a trial id is model/condition/seed: the copy's seed is offset by k × 2**32
@@ -77,16 +77,16 @@ def replicate(job):
         t_parts.append(t.set_column(t.schema.get_field_index("seed"), "seed",
                                     pc.add(t["seed"], pa.scalar(k * 2**32, pa.int64()))))
         f_parts.append(renamed(frames))
-    records.atomic_writes([
-        (out_frames, records.parquet_writer(pa.concat_tables(f_parts).replace_schema_metadata(frames.schema.metadata))),
-        (out_trials, records.parquet_writer(pa.concat_tables(t_parts).replace_schema_metadata(trials.schema.metadata)))])
+    tables.atomic_writes([
+        (out_frames, tables.parquet_writer(pa.concat_tables(f_parts).replace_schema_metadata(frames.schema.metadata))),
+        (out_trials, tables.parquet_writer(pa.concat_tables(t_parts).replace_schema_metadata(trials.schema.metadata)))])
     return sum(len(f) for f in f_parts)
 
 
 def muscle_means(job):
     """One shard's muscle_means table, as the rule writes it; its CPU seconds."""
-    from hbc.muscle_means import shard_means
-    from hbc.records import write_parquet
+    from hbc.records.muscle_means import shard_means
+    from hbc.records.tables import write_parquet
 
     trials, frames, out, settle = job
     start = time.process_time()
@@ -95,7 +95,7 @@ def muscle_means(job):
 
 
 def build_muscle_means(out: Path, jobs: int) -> dict:
-    from hbc.config import read_yaml
+    from hbc.core.config import read_yaml
 
     settle = read_yaml(out / "config/scale.yaml", "study config").get("analysis", {}).get("settle_time", 0.5)
     work = [(t, out / "results/frames" / t.parent.name / t.name, out / "results/muscles" / t.parent.name / t.name,
@@ -111,7 +111,7 @@ def build_muscle_means(out: Path, jobs: int) -> dict:
 def build(source: Path, out: Path, target_trials: int, jobs: int, study_file: str) -> dict:
     import yaml
 
-    from hbc.config import read_yaml
+    from hbc.core.config import read_yaml
 
     study = read_yaml(source / study_file, "study config")
     shards = sorted((source / "results/trials").glob("condition=*/shard-*.parquet"))
@@ -155,10 +155,11 @@ def build(source: Path, out: Path, target_trials: int, jobs: int, study_file: st
 
 
 def write_plan(out: Path) -> int:
-    """The replicated dataset's study plan (hbc/manifest.py): every shard file with the key it
+    """The replicated dataset's study plan (hbc/records/manifest.py): every shard file with the key it
     carries. Its shards were copied, not simulated, so the plan is the dataset as built."""
-    from hbc.manifest import PLAN_FILE, write_plan as write
-    from hbc.records import file_metadata
+    from hbc.records.manifest import PLAN_FILE
+    from hbc.records.manifest import write_plan as write
+    from hbc.records.tables import file_metadata
 
     results = out / "results"
     files = {}

@@ -15,8 +15,8 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from hbc.model import build  # noqa: E402
-from hbc.render import View, load_trial, render  # noqa: E402
+from hbc.analysis.render import View, load_trial, render  # noqa: E402
+from hbc.model.build import build  # noqa: E402
 
 
 def main():

@@ -45,7 +45,7 @@ def read_rows(path) -> list[dict]:
 def write_rows(path, rows: list[dict]) -> None:
     """rows (dicts) as a CSV at path, written to a temporary name and renamed; the columns are
     every key of the rows, in the order they first appear."""
-    from hbc.records import atomic_write
+    from hbc.records.tables import atomic_write
 
     def write(tmp):
         with open(tmp, "w", newline="") as fh:

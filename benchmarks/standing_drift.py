@@ -19,7 +19,7 @@ import polars as pl
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from hbc.trial_setup import prepare  # noqa: E402
+from hbc.trial.setup import prepare  # noqa: E402
 
 HIP_ROTATIONS = ("hip_rotation_r", "hip_rotation_l")
 YAW_DEG, HIP_ROTATION_DEG, STANCE_MM = 20.0, 10.0, 225.0  # the bounds whose first crossing is reported

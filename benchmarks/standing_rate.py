@@ -19,11 +19,10 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     import json
     import time
 
-    from hbc.config import apply_overrides
-    from hbc.runner import run_seeds
-    from hbc.trial_setup import prepare
-
-    from hbc.study import condition_from_spec
+    from hbc.core.config import apply_overrides
+    from hbc.study.design import condition_from_spec
+    from hbc.study.runner import run_seeds
+    from hbc.trial.setup import prepare
 
     setup = prepare(model, condition_from_spec("condition", json.loads(condition)) if condition else None,
                     apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)

@@ -7,7 +7,7 @@ python benchmarks/tuning_noise.py --gains '{"kp_e": 86.8, "kd_e": 16.2, "kp_t": 
 For the zero-torque reference and the given gains, `repeats` evaluations of `trials` seeded
 trials each (disjoint seed sets, the same sets for both devices, as the tuning's common random
 numbers), with the push of config/config.yaml's tuning. Every trial gives both objectives
-(hbc/exo_tuning.py: −cumulative cost, standing time). Per objective: the SD of an
+(hbc/tuning/exo.py: −cumulative cost, standing time). Per objective: the SD of an
 evaluation over repeats (noise), the mean paired difference between the devices (signal)
 and their ratio; the one with the larger ratio separates devices in fewer evaluations.
 """
@@ -28,11 +28,11 @@ sys.path.insert(0, str(ROOT))
 
 
 def main() -> int:
-    from hbc.config import read_yaml
-    from hbc.exo import Exoskeleton
-    from hbc.exo_tuning import OBJECTIVES, candidate_objective, trial_scores
-    from hbc.push import Push
-    from hbc.study import trial_seed
+    from hbc.core.config import read_yaml
+    from hbc.model.device import Exoskeleton
+    from hbc.model.push import Push
+    from hbc.study.design import trial_seed
+    from hbc.tuning.exo import OBJECTIVES, candidate_objective, trial_scores
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--gains", required=True, help="JSON of the device's gains to compare with zero torque")

@@ -10,7 +10,7 @@ duration: 5.0               # simulated seconds per trial
 trials_per_shard: 2         # trials per job and per Parquet shard
 threads_per_trial: 1        # rollout threads of one trial job
 
-# controller/planner/cost settings for every condition (hbc/config.py lists them);
+# controller/planner/cost settings for every condition (hbc/core/config.py lists them);
 # the model profile's own settings apply first, then these, then a condition's own.
 settings: {}
 
@@ -49,7 +49,7 @@ conditions:
     push: {times: [1.0, 2.0, 3.0], force: 90.0, duration: 0.2, body: pelvis}
     exo: optimised            # the device below with the gains Bayesian optimisation found
 
-# The forward push-recovery curve (hbc/push_curve.py): one 0.2 s push at the pelvis at 1 s at
+# The forward push-recovery curve (hbc/analysis/push_curve.py): one 0.2 s push at the pelvis at 1 s at
 # 18, 23 and 28 N.s, without and with the tuned device, the same 10 seeds at every level and
 # for both devices, 3 s trials: 60 trials, about 12 minutes of two cores. The levels straddle
 # the thresholds measured at these defaults on 20 seeds (20.5 N.s without the device, 21.6
@@ -67,7 +67,7 @@ push_curve:
   directions: [forward]
   devices: [none, optimised]
 
-# The hip exoskeleton (torque motors at both hip-flexion joints, hbc/exo.py), the search
+# The hip exoskeleton (torque motors at both hip-flexion joints, hbc/model/device.py), the search
 # box of its gains and their tuning: objective = −cumulative balance cost, the mean over
 # `trials` seeded trials (the same seeds for every candidate). Measured (benchmarks/
 # tuning_noise.py, docs/status.md): 5 trials separate the tuned gains from zero torque with a
@@ -90,14 +90,14 @@ exoskeleton:
     push: {times: [1.0, 2.0], force: 90.0, duration: 0.2, body: pelvis}
   push_test: {without: exo_off, with: exo_on}
 
-# Standing duration of HBC against baselines (hbc/baselines.py): the same model, cost and
+# Standing duration of HBC against baselines (hbc/study/baselines.py): the same model, cost and
 # seeded start states; a trial ends at the limit or 1 s after a fall. The paper's limit is
 # 60 s (config/paper.yaml), but one 60 s HBC trial that stands takes about 20 min on a core
 # here (1167 s measured), so the default study stops at 10 s. SAC (stable-baselines3) learns
 # on the muscle controls (MyoSuite's sigmoid map of its actions) with reward alive bonus − cost
 # within `sac.timesteps` decisions (every 10 ms);
 # measured 25-50 ms a step here, so the default budget is a few minutes and far short of
-# learning to stand (config/paper.yaml: 10⁶ steps, 20 trials). DynSyn (hbc/dynsyn.py) is SAC
+# learning to stand (config/paper.yaml: 10⁶ steps, 20 trials). DynSyn (hbc/baselines/dynsyn.py) is SAC
 # on muscle groups found from random-motion rollouts, with the same budget and reward. An
 # episode ends when a body other than the feet touches the ground (`sac.episode_end:
 # body_touch`; `unhealthy` ends it at the CoM leaving the feet, measured and not better, also

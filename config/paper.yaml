@@ -32,7 +32,7 @@ conditions:
     push: {times: [1.0, 2.0, 3.0], force: 120.0, duration: 0.2, body: pelvis}
     exo: optimised
 
-# Push-recovery curves (hbc/push_curve.py): one push at 1 s per trial at each of 5 impulses,
+# Push-recovery curves (hbc/analysis/push_curve.py): one push at 1 s per trial at each of 5 impulses,
 # forward, backward and to the left, without and with the tuned exoskeleton, 40 seeds that
 # every level and both devices share: 1,200 trials. The levels span the forward thresholds
 # measured so far: on MS-Human-700 between 15 and 25 N.s (5 seeds, config/

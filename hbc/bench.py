@@ -9,11 +9,11 @@ import time
 import mujoco
 import numpy as np
 
-from . import controllers
-from .config import apply_overrides
-from .runner import run_seed
-from .trial import seeded_start
-from .trial_setup import prepare
+from hbc.core.config import apply_overrides
+from hbc.model.start import seeded_start
+from hbc.study import registry
+from hbc.study.runner import run_seed
+from hbc.trial.setup import prepare
 
 
 def _cpu() -> float:
@@ -26,7 +26,7 @@ def measure(model_name: str, values: dict | None = None, model_path=None, profil
     setup = prepare(model_name, None, values, model_path, profile_path)
     model, profile, kin = setup.model, setup.profile, setup.kinematics
     data = seeded_start(model, profile, np.random.default_rng(seed), kin)
-    hbc = controllers.make("hbc", setup)
+    hbc = registry.make("hbc", setup)
     ro, rm = hbc.rollouts, hbc.rollout_model
     state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
     rm.state(model, data, state)

@@ -13,10 +13,10 @@ import sys
 if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
     os.environ.setdefault("MUJOCO_GL", "egl")
 
-from .config import apply_overrides, config_from_dict, read_yaml  # noqa: E402
-from .controllers import CONTROLLERS  # noqa: E402
-from .errors import HbcError  # noqa: E402
-from .limits import QUERY_MEMORY_MB, QUERY_TIMEOUT, check_range  # noqa: E402
+from hbc.core.config import apply_overrides, config_from_dict, read_yaml  # noqa: E402
+from hbc.core.errors import HbcError  # noqa: E402
+from hbc.core.limits import QUERY_MEMORY_MB, QUERY_TIMEOUT, check_range  # noqa: E402
+from hbc.study.registry import CONTROLLERS  # noqa: E402
 
 
 def _config(args):
@@ -30,7 +30,7 @@ def _common(p):
     p.add_argument("--model", help="model profile: myofullbody (default), ms-human-700")
     p.add_argument("--model-path", help="MJCF file of the model (required for ms-human-700)")
     p.add_argument("--profile", help="a profile YAML of your own, instead of the shipped one")
-    p.add_argument("--config", help="YAML with controller/planner/cost settings (see hbc/config.py); "
+    p.add_argument("--config", help="YAML with controller/planner/cost settings (see hbc/core/config.py); "
                    "they override the model profile's settings, which override the defaults")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one setting, e.g. planner.particles=32")
 
@@ -85,9 +85,9 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _render(args) -> None:
-    from .model import build
-    from .records import writable
-    from .render import load_trial, render, view_of
+    from hbc.analysis.render import load_trial, render, view_of
+    from hbc.model.build import build
+    from hbc.records.tables import writable
 
     check_range("--fps", args.fps, "fps")
     for name in ("width", "height"):
@@ -104,7 +104,7 @@ def _render(args) -> None:
 
 
 def _query(args) -> None:
-    from .database import query
+    from hbc.records.database import query
 
     check_range("--max-rows", args.max_rows, "query_rows")
     check_range("--timeout", args.timeout, "query_timeout")
@@ -121,25 +121,25 @@ def _query(args) -> None:
 
 
 def _simulate(args, values) -> dict:
-    from . import controllers
-    from .model import condition_by_name
-    from .records import frames_path, writable
-    from .runner import check_duration, check_seed, run_seeds
-    from .trial_setup import prepare
+    from hbc.model.build import condition_by_name
+    from hbc.records.tables import frames_path, writable
+    from hbc.study import registry
+    from hbc.study.runner import check_duration, check_seed, run_seeds
+    from hbc.trial.setup import prepare
 
     check_duration(args.duration)
     check_seed(args.seed)
     for path in (args.out, frames_path(args.out)):
         writable(path)
     condition = condition_by_name(args.condition)
-    if args.controller in controllers.LEARNED and not args.policy:
+    if args.controller in registry.LEARNED and not args.policy:
         raise HbcError(f"--controller {args.controller} needs --policy (a policy trained by the workflow's "
                        "train_policy rule)")
     if args.policy and not os.path.isfile(args.policy):
         raise HbcError(f"--policy {args.policy}: no such file")
     setup = prepare(args.model, condition, values, args.model_path, args.profile)
-    options = {"policy": args.policy} if args.controller in controllers.LEARNED else {}
-    controller = controllers.make(args.controller, setup, **options)
+    options = {"policy": args.policy} if args.controller in registry.LEARNED else {}
+    controller = registry.make(args.controller, setup, **options)
     interrupt, previous = _DeferredInterrupt(), signal.getsignal(signal.SIGINT)
     if previous is signal.default_int_handler:
         signal.signal(signal.SIGINT, interrupt)
@@ -182,8 +182,9 @@ def main(argv=None) -> int:
                   + (f", fall onset {row['fall_onset_time']:.3f} s" if row["fall_onset_time"] is not None else "")
                   + f" ({row['wall_time']:.1f} s wall) -> {args.out}")
         elif args.command == "bench":
+            from hbc.study.runner import check_duration, check_seed
+
             from .bench import run_bench
-            from .runner import check_duration, check_seed
 
             check_duration(args.duration)
             check_seed(args.seed)

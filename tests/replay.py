@@ -6,10 +6,11 @@ import mujoco
 import numpy as np
 import pyarrow.parquet as pq
 
-from hbc.exo import Exoskeleton, actuator_name
-from hbc.model import Condition, build
-from hbc.push import Push
-from hbc.trial import ground_contacts, push_body
+from hbc.model.build import Condition, build
+from hbc.model.device import Exoskeleton, actuator_name
+from hbc.model.push import Push
+from hbc.trial.frames import ground_contacts
+from hbc.trial.loop import push_body
 
 
 def _condition(row) -> Condition:

@@ -2,12 +2,16 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from hbc.baselines import evaluate
-from hbc.support import support_point_positions
-from hbc.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
-from hbc.errors import ConfigError
-from hbc.rl import BalanceEnv, SacController, SacSettings, controls_of, fallen, policy_from_checkpoint, train_sac
-from hbc.trial_setup import prepare
+from hbc.baselines.checkpoints import policy_from_checkpoint
+from hbc.baselines.dynsyn import DynSynSettings, build_groups, length_similarity, muscle_groups, read_groups
+from hbc.baselines.environment import BalanceEnv, controls_of, fallen
+from hbc.baselines.sac import SacController
+from hbc.baselines.sac_settings import SacSettings
+from hbc.baselines.training import train_sac
+from hbc.core.errors import ConfigError
+from hbc.model.support import support_point_positions
+from hbc.study.baselines import evaluate
+from hbc.trial.setup import prepare
 
 
 def test_passive_falls_within_a_second_and_posture_hold_stands_longer(tmp_path):
@@ -36,18 +40,18 @@ def _policy_parameters(path, agent_class):
 
 
 def _killed_after_first_checkpoint(monkeypatch, train):
-    import hbc.rl as rl
+    from hbc.baselines import checkpoints
 
-    write = rl._write_checkpoint
+    write = checkpoints.write_checkpoint
 
     def write_then_die(*args, **kwargs):
         write(*args, **kwargs)
         raise KeyboardInterrupt  # the job killed right after its first checkpoint
 
-    monkeypatch.setattr(rl, "_write_checkpoint", write_then_die)
+    monkeypatch.setattr(checkpoints, "write_checkpoint", write_then_die)
     with pytest.raises(KeyboardInterrupt):
         train()
-    monkeypatch.setattr(rl, "_write_checkpoint", write)
+    monkeypatch.setattr(checkpoints, "write_checkpoint", write)
 
 
 # DynSyn's configuration: its learning-rate schedule, its normalised observations (whose running
@@ -63,7 +67,7 @@ def test_a_stopped_training_resumes_from_its_checkpoint_to_the_uninterrupted_pol
                                                                                      train_freq, configuration):
     from stable_baselines3 import SAC
 
-    from hbc.dynsyn_policy import DynSynSAC
+    from hbc.baselines.dynsyn_policy import DynSynSAC
 
     setup = prepare("myofullbody")
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05,
@@ -144,8 +148,8 @@ def test_dynsyn_configuration_reaches_the_agent_and_its_evaluation(tmp_path):
     from stable_baselines3 import SAC
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    from hbc.rl import observation
-    from hbc.trial import seeded_start
+    from hbc.baselines.environment import observation
+    from hbc.model.start import seeded_start
 
     setup = prepare("myofullbody")
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05,
@@ -285,7 +289,7 @@ def test_dynsyn_similarity_is_the_mean_windowed_cosine_of_normalised_lengths():
 def test_dynsyn_actor_gives_a_group_one_control_until_its_weights_act():
     import torch as th
 
-    from hbc.dynsyn_policy import DynSynPolicy, DynSynSAC
+    from hbc.baselines.dynsyn_policy import DynSynPolicy, DynSynSAC
 
     env = BalanceEnv(prepare("myofullbody"), SacSettings(episode_seconds=0.05))
     groups = [list(range(0, 200)), list(range(200, 416))]
@@ -306,7 +310,7 @@ def test_a_tiny_dynsyn_run_trains_its_weights_in_and_evaluates(tmp_path):
     settings = SacSettings(timesteps=60, learning_starts=20, batch_size=16, episode_seconds=0.05)
     train_sac(setup, settings, tmp_path / "dynsyn.zip", tmp_path / "curve.csv",
               groups=read_groups(tmp_path / "groups.json", setup.model), dynsyn=DynSynSettings(weight_start=0.5))
-    from hbc.dynsyn_policy import DynSynSAC
+    from hbc.baselines.dynsyn_policy import DynSynSAC
 
     agent = DynSynSAC.load(tmp_path / "dynsyn.zip", device="cpu")
     assert float(agent.actor.weight_amp) == pytest.approx(0.1)  # grown to its top by the budget's end

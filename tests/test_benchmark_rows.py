@@ -13,6 +13,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from learning_curve import agent_and_decisions  # noqa: E402
 from learning_curve_stats import comparisons  # noqa: E402
 from training_seed_stats import between_seed_share, paired_over_seeds, policy_medians, reference_differences  # noqa: E402,E501
+
 from rows import append_rows, read_rows, seed_list, write_rows  # noqa: E402
 
 
@@ -68,7 +69,7 @@ def test_a_learning_curve_is_compared_by_seed_snapshot_to_snapshot_and_pooled():
 
 
 def test_the_learning_curve_figure_draws_medians_references_and_resolved_differences():
-    from hbc import figures
+    from hbc.analysis import figures
 
     seeds = range(1, 9)
     passive = [{"agent": "passive", "seed": s, "standing_time": 0.5} for s in seeds]

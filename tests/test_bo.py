@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from hbc import bo
-from hbc.errors import ConfigError
+from hbc.core.errors import ConfigError
+from hbc.tuning import bo
 
 BOUNDS = {"a": (0.0, 10.0), "b": (-1.0, 1.0)}
 OPTIMUM = {"a": 3.0, "b": 0.4}

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from hbc import claims
-from hbc.claims import CONTRADICTED, INCONCLUSIVE, SUPPORTED
+from hbc.analysis import claims
+from hbc.analysis.claims import CONTRADICTED, INCONCLUSIVE, SUPPORTED
 
 
 def test_verdict_needs_the_interval_and_the_test_to_agree():
@@ -65,20 +65,20 @@ def test_a_narrower_injured_region_is_a_supported_shrinkage():
 
 
 def test_the_batched_region_areas_are_those_of_each_resample_binned_alone():
-    from hbc import analysis
+    from hbc.analysis import statistics
 
     rng = np.random.default_rng(4)
     trials = [rng.normal(rng.normal(0, 3, 2), rng.uniform(2, 6), (300, 2)) for _ in range(12)]
     row = claims.balance_region_ratio(trials[:6], trials[6:], 0.5, 1.0, paired=True)
-    assert row["value_b"] == analysis.highest_density_region(np.concatenate(trials[:6]), 0.5, 1.0)["area"]
-    assert row["value_a"] == analysis.highest_density_region(np.concatenate(trials[6:]), 0.5, 1.0)["area"]
+    assert row["value_b"] == statistics.highest_density_region(np.concatenate(trials[:6]), 0.5, 1.0)["area"]
+    assert row["value_a"] == statistics.highest_density_region(np.concatenate(trials[6:]), 0.5, 1.0)["area"]
     # the bootstrap's resamples, binned one by one as the figure bins a condition
     pick = np.random.default_rng([2026, 5])  # claims._rng(5)
     areas = []
     for _ in range(400):
         k = pick.integers(0, 6, 6)
-        h = analysis.highest_density_region(np.concatenate([trials[j] for j in k]), 0.5, 1.0)["area"]
-        i = analysis.highest_density_region(np.concatenate([trials[6 + j] for j in k]), 0.5, 1.0)["area"]
+        h = statistics.highest_density_region(np.concatenate([trials[j] for j in k]), 0.5, 1.0)["area"]
+        i = statistics.highest_density_region(np.concatenate([trials[6 + j] for j in k]), 0.5, 1.0)["area"]
         areas.append(i / h)
     assert row["ci_low"] == pytest.approx(float(np.exp(np.quantile(np.log(areas), 0.025))), rel=1e-12)
     assert row["ci_high"] == pytest.approx(float(np.exp(np.quantile(np.log(areas), 0.975))), rel=1e-12)

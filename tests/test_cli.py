@@ -7,10 +7,11 @@ import time
 import mujoco
 import pyarrow.parquet as pq
 import pytest
-from replay import force_mismatch
 
 from hbc.cli import main
-from hbc.model import build
+from hbc.model.build import build
+
+from replay import force_mismatch
 
 FAST = ["--set", "planner.particles=4", "--set", "planner.horizon=0.02", "--set", "planner.top_k=2",
         "--set", "planner.execution=0.02"]

@@ -2,8 +2,8 @@ import re
 
 import pytest
 
-from hbc.config import HbcConfig, apply_overrides, config_from_dict
-from hbc.errors import ConfigError
+from hbc.core.config import HbcConfig, apply_overrides, config_from_dict
+from hbc.core.errors import ConfigError
 
 
 def test_defaults_are_the_papers_cost_weights():

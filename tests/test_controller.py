@@ -2,13 +2,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from hbc.config import ControllerConfig
-from hbc.controller import LowLevelController
-from hbc.model import build, load_model, model_xml_path
-from hbc.posture import PostureKinematics
-from hbc.profile import load_profile_file, resolve, root_joints
-from hbc.runner import run_seeds
-from hbc.trial_setup import prepare
+from hbc.control.low_level import LowLevelController
+from hbc.core.config import ControllerConfig
+from hbc.model.build import build, load_model, model_xml_path
+from hbc.model.posture import PostureKinematics
+from hbc.model.profile import load_profile_file, resolve, root_joints
+from hbc.study.runner import run_seeds
+from hbc.trial.setup import prepare
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +72,7 @@ PAPER_COST = {"heading": 0, "stance": 0}
 def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
     import pyarrow.parquet as pq
 
-    from hbc.model import Condition
+    from hbc.model.build import Condition
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}, "cost": PAPER_COST}
     share = {}
@@ -90,7 +90,7 @@ def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
 def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscle(tmp_path):
     import pyarrow.parquet as pq
 
-    from hbc.model import Condition
+    from hbc.model.build import Condition
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}, "cost": PAPER_COST}
     rows = {}
@@ -119,13 +119,13 @@ def test_the_papers_damping_term_is_not_divided_by_the_length_range():
 
 @pytest.mark.parametrize("execute, carry", [("mean", False), ("sample", True)])
 def test_executed_target_and_carried_sigma(execute, carry):
-    from hbc import controllers
-    from hbc.trial import seeded_start
+    from hbc.model.start import seeded_start
+    from hbc.study import registry
 
     values = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1,
                           "execute": execute, "carry_sigma": carry}}
     setup = prepare("myofullbody", None, values)
-    hbc = controllers.make("hbc", setup)
+    hbc = registry.make("hbc", setup)
     rng = np.random.default_rng(3)
     data = seeded_start(setup.model, setup.profile, rng, setup.kinematics)
     hbc.reset(data, rng)

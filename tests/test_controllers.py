@@ -1,13 +1,13 @@
-"""Controllers behind one interface (hbc/controllers.py) and the one runner of seeds."""
+"""Controllers behind one interface (hbc/study/registry.py) and the one runner of seeds."""
 
 import numpy as np
 import pytest
 
-from hbc import controllers
 from hbc.cli import parser
-from hbc.errors import ConfigError, HbcError
-from hbc.runner import run_seed, run_seeds
-from hbc.trial_setup import prepare
+from hbc.core.errors import ConfigError, HbcError
+from hbc.study import registry
+from hbc.study.runner import run_seed, run_seeds
+from hbc.trial.setup import prepare
 
 FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}}
 
@@ -20,32 +20,32 @@ def setup():
 def test_one_registry_serves_the_cli_and_the_baselines():
     simulate = next(a for a in parser()._subparsers._group_actions[0].choices["simulate"]._actions
                     if a.dest == "controller")
-    assert simulate.choices == list(controllers.CONTROLLERS)
+    assert simulate.choices == list(registry.CONTROLLERS)
     with pytest.raises(ConfigError, match="unknown controller 'ppo' .known: hbc, posture, passive, sac"):
-        controllers.check_name("ppo")
+        registry.check_name("ppo")
 
 
 def test_a_controller_built_once_gives_every_trial_what_a_fresh_one_gives(setup):
     """reset() leaves nothing of the last trial behind: planner, warm start, rollouts."""
-    reused = controllers.make("hbc", setup)
+    reused = registry.make("hbc", setup)
     run_seed(setup, 3, 0.06, reused)
     again = run_seed(setup, 8, 0.06, reused)
-    fresh = run_seed(setup, 8, 0.06, controllers.make("hbc", setup))
+    fresh = run_seed(setup, 8, 0.06, registry.make("hbc", setup))
     np.testing.assert_array_equal(np.array(again.frames.qpos), np.array(fresh.frames.qpos))
     assert again.frames.plan_cost == fresh.frames.plan_cost
 
 
 def test_the_start_is_the_seeds_whatever_the_controller(setup):
     """The start state is drawn from the trial's stream before any controller samples from it."""
-    starts = [run_seed(setup, 5, 0.01, controllers.make(name, setup)).frames.qpos[0]
+    starts = [run_seed(setup, 5, 0.01, registry.make(name, setup)).frames.qpos[0]
               for name in ("hbc", "posture", "passive")]
     np.testing.assert_array_equal(starts[0], starts[1])
     np.testing.assert_array_equal(starts[0], starts[2])
 
 
 def test_passive_sends_no_muscle_control_and_posture_hold_pulls(setup):
-    passive = run_seed(setup, 2, 0.1, controllers.make("passive", setup))
-    posture = run_seed(setup, 2, 0.1, controllers.make("posture", setup))
+    passive = run_seed(setup, 2, 0.1, registry.make("passive", setup))
+    posture = run_seed(setup, 2, 0.1, registry.make("posture", setup))
     assert np.all(np.array(passive.frames.activation[-1]) < 0.02)  # activations decay from the start's
     assert np.array(posture.frames.activation[-1]).max() > 0.05
     assert np.isnan(passive.frames.plan_cost).all() and np.isnan(posture.frames.plan_cost).all()
@@ -53,7 +53,7 @@ def test_passive_sends_no_muscle_control_and_posture_hold_pulls(setup):
 
 def test_sac_needs_its_policy(setup):
     with pytest.raises(ConfigError, match="needs a trained policy"):
-        controllers.make("sac", setup)
+        registry.make("sac", setup)
 
 
 def test_the_runner_checks_its_input_before_any_trial(setup, tmp_path):

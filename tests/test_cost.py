@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from hbc.config import CostWeights
-from hbc.cost import BalanceCost, BalanceState
-from hbc.model import build
+from hbc.control.cost import BalanceCost, BalanceState
+from hbc.core.config import CostWeights
+from hbc.model.build import build
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def test_weights_come_from_the_config(profile):
 
 
 def test_the_capture_point_moves_the_com_by_its_velocity_times_the_pendulum_time(profile):
-    from hbc.cost import at_capture_point
+    from hbc.control.cost import at_capture_point
     s = _state(profile, com=np.array([[0.1, 0.05, 0.981]]), com_velocity=np.array([[0.3, -0.1]]))
     moved = at_capture_point(s, 9.81)
     np.testing.assert_allclose(moved.com[0], [0.1 + 0.03 * np.sqrt(10), 0.05 - 0.01 * np.sqrt(10), 0.981])
@@ -105,7 +105,7 @@ def test_the_stance_term_is_the_change_in_distance_between_the_feet(profile):
     natural = np.linalg.norm(centroid(points, right) - centroid(points, left))
     at_target = BalanceCost(profile, CostWeights(stance=100.0), 1.6, stance_width=natural)
     assert at_target(s)[0] == pytest.approx(0.0, abs=1e-12)
-    from hbc.errors import ConfigError
+    from hbc.core.errors import ConfigError
     with pytest.raises(ConfigError, match="cost.stance=1.0: the stance term needs the natural stance width"):
         BalanceCost(profile, CostWeights(stance=1.0), 1.6)
 

@@ -8,11 +8,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from hbc import trial
-from hbc.impacts import GroundTouches
-from hbc.runner import run_seed
-from hbc.summary import summarise
-from hbc.trial_setup import prepare
+from hbc.study.runner import run_seed
+from hbc.trial import loop
+from hbc.trial.impacts import GroundTouches
+from hbc.trial.setup import prepare
+from hbc.trial.summary import summarise
 
 FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}}
 
@@ -51,7 +51,7 @@ def test_bad_accelerations_in_contact_end_the_trial_without_the_reset_states_for
             super().__init__(model, profile)
             self.nonfoot[list(profile.feet)] = True
 
-    monkeypatch.setattr(trial, "GroundTouches", FeetCount)
+    monkeypatch.setattr(loop, "GroundTouches", FeetCount)
     k = 3 * _stride(setup)  # a recorded step, the 4th frame
     times = _spoil_at(monkeypatch, "mj_step2", k + 1, lambda d: d.xfrc_applied.__setitem__((1, 0), np.nan))
     result = run_seed(setup, 1, 0.1)

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from hbc.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
+from hbc.trial.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
 
 T = np.arange(0, 3.0, 0.002)  # frames at 500 Hz
 STEPS = np.arange(0, 3.0, 0.001)  # physics steps at 1 kHz

@@ -4,9 +4,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from hbc.errors import ConfigError
-from hbc.exo import ExoPolicy, Exoskeleton, actuator_name
-from hbc.model import Condition, build
+from hbc.control.device_policy import ExoPolicy
+from hbc.core.errors import ConfigError
+from hbc.model.build import Condition, build
+from hbc.model.device import Exoskeleton, actuator_name
 
 EXO = Exoskeleton(torque_limit=40.0, kp_e=50.0, kd_e=5.0, kp_t=200.0, kd_t=20.0, w=0.25)
 
@@ -86,8 +87,8 @@ def test_spec_errors():
 def test_ms_human_700_with_the_exoskeleton(ms_human_path):
     if ms_human_path is None:
         pytest.skip("MS-Human-700 not found (../shared/models/ms-human-700 or HBC_MS_HUMAN_700)")
-    from hbc.runner import run_seed
-    from hbc.trial_setup import prepare
+    from hbc.study.runner import run_seed
+    from hbc.trial.setup import prepare
 
     setup = prepare("ms-human-700", Condition("exo", {}, None, EXO),
                     {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}},
@@ -133,7 +134,7 @@ def test_policy_drives_the_real_pelvis_and_hips_to_their_targets():
 def test_tuning_objectives_from_trial_scores():
     import numpy as np
 
-    from hbc.exo_tuning import candidate_objective
+    from hbc.tuning.exo import candidate_objective
 
     costs = np.array([10.0, 30.0, np.inf])  # a diverged trial counts as twice the worst finite one
     assert candidate_objective(costs, "cost") == pytest.approx(-(10 + 30 + 60) / 3)

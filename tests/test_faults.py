@@ -9,12 +9,13 @@ import time
 import psutil
 import pyarrow.parquet as pq
 import yaml
+
 from workflow_util import SNAKEMAKE, copy_workflow
 
 SLOW_WRITER = """
 import sys, time
 from pathlib import Path
-from hbc.records import atomic_write
+from hbc.records.tables import atomic_write
 def write(tmp):
     with open(tmp, "wb") as fh:
         fh.write(b"half a file")
@@ -34,7 +35,7 @@ def test_a_writer_killed_midway_leaves_no_file_and_the_next_write_clears_its_lef
     assert not target.exists()
     leftover = list(tmp_path.iterdir())
     assert len(leftover) == 1 and leftover[0].name.startswith(".shard-0.parquet.")
-    from hbc.records import atomic_write
+    from hbc.records.tables import atomic_write
 
     atomic_write(target, lambda tmp: open(tmp, "w").write("whole"))
     assert [f.name for f in tmp_path.iterdir()] == ["shard-0.parquet"] and target.read_text() == "whole"

@@ -12,12 +12,12 @@ import numpy as np
 import pyarrow as pa
 import pytest
 
-from hbc import records
 from hbc.cli import main
-from hbc.errors import HbcError, ProfileError
+from hbc.core.errors import HbcError, ProfileError
+from hbc.records import tables
 
 ROOT = Path(__file__).resolve().parents[1]
-PROFILE = ROOT / "hbc/profiles/myofullbody.yaml"
+PROFILE = ROOT / "hbc/model/profiles/myofullbody.yaml"
 
 
 def _files(folder: Path) -> set[str]:
@@ -97,8 +97,8 @@ def test_outputs_follow_the_umask(tmp_path):
     for mask, mode in ((0o022, 0o644), (0o077, 0o600), (0o002, 0o664)):
         old = os.umask(mask)
         try:
-            records.write_parquet(tmp_path / f"t{mask}.parquet", pa.table({"a": [1]}))
-            records.atomic_write(tmp_path / f"f{mask}.txt", lambda tmp: Path(tmp).write_text("x"))
+            tables.write_parquet(tmp_path / f"t{mask}.parquet", pa.table({"a": [1]}))
+            tables.atomic_write(tmp_path / f"f{mask}.txt", lambda tmp: Path(tmp).write_text("x"))
         finally:
             os.umask(old)
         for name in (f"t{mask}.parquet", f"f{mask}.txt"):
@@ -108,7 +108,7 @@ def test_outputs_follow_the_umask(tmp_path):
 WAITING_WRITER = """
 import sys, time
 from pathlib import Path
-from hbc.records import atomic_write
+from hbc.records.tables import atomic_write
 def write(tmp):
     Path(tmp).write_text("first")
     print("writing", flush=True)
@@ -125,7 +125,7 @@ def test_two_writers_of_one_path_leave_each_other_alone(tmp_path):
                          text=True)
     try:
         assert p.stdout.readline().strip() == "writing"
-        records.atomic_write(target, lambda tmp: Path(tmp).write_text("second"))
+        tables.atomic_write(target, lambda tmp: Path(tmp).write_text("second"))
         assert target.read_text() == "second"
         assert len(list(tmp_path.glob(".shard.parquet.*.tmp"))) == 1  # the first writer's, still there
         go.touch()
@@ -137,13 +137,13 @@ def test_two_writers_of_one_path_leave_each_other_alone(tmp_path):
 
 def test_a_failed_pair_write_leaves_the_old_files(tmp_path):
     a, b = tmp_path / "a.txt", tmp_path / "b.txt"
-    records.atomic_writes([(a, lambda t: Path(t).write_text("a1")), (b, lambda t: Path(t).write_text("b1"))])
+    tables.atomic_writes([(a, lambda t: Path(t).write_text("a1")), (b, lambda t: Path(t).write_text("b1"))])
 
     def boom(tmp):
         raise OverflowError("too big")
 
     with pytest.raises(OverflowError):
-        records.atomic_writes([(a, lambda t: Path(t).write_text("a2")), (b, boom)])
+        tables.atomic_writes([(a, lambda t: Path(t).write_text("a2")), (b, boom)])
     assert (a.read_text(), b.read_text()) == ("a1", "b1")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
 
@@ -156,21 +156,21 @@ def _flip_a_byte(path: Path) -> None:
 
 def test_a_flipped_byte_is_found_and_the_file_named(tmp_path):
     path = tmp_path / "shard-0.parquet"
-    records.write_parquet(path, pa.table({"x": np.random.default_rng(0).normal(size=50_000)}))
-    records.verify_parquet([path])
+    tables.write_parquet(path, pa.table({"x": np.random.default_rng(0).normal(size=50_000)}))
+    tables.verify_parquet([path])
     _flip_a_byte(path)
     with pytest.raises(HbcError, match=r"damaged Parquet file .*shard-0.parquet .*rebuild it: rm .*shard-0"):
-        records.verify_parquet([path], "rm {path} && snakemake --cores 2")
+        tables.verify_parquet([path], "rm {path} && snakemake --cores 2")
     with pytest.raises(HbcError, match="shard-0.parquet"):
-        records.read_table(path)
+        tables.read_table(path)
 
 
 def test_the_workflow_reads_no_damaged_shard(tmp_path):
-    from hbc import database
+    from hbc.records import database
 
     trials, frames = tmp_path / "trials.parquet", tmp_path / "frames.parquet"
-    records.write_parquet(trials, records.trial_table([{"trial_id": "a"}]))
-    records.write_parquet(frames, pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}))
+    tables.write_parquet(trials, tables.trial_table([{"trial_id": "a"}]))
+    tables.write_parquet(frames, pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}))
     database.connect([trials], [frames]).close()
     _flip_a_byte(frames)
     with pytest.raises(HbcError, match=r"damaged Parquet file .*frames.parquet .*rm .*frames.parquet && snakemake"):
@@ -179,11 +179,11 @@ def test_the_workflow_reads_no_damaged_shard(tmp_path):
 
 def test_a_truncated_file_is_found_by_its_footer(tmp_path):
     path = tmp_path / "shard-1.parquet"
-    records.write_parquet(path, pa.table({"x": np.arange(1000.0)}))
-    records.check_footers([path, tmp_path / "not-yet-written.parquet"], "rm {path}")
+    tables.write_parquet(path, pa.table({"x": np.arange(1000.0)}))
+    tables.check_footers([path, tmp_path / "not-yet-written.parquet"], "rm {path}")
     path.write_bytes(path.read_bytes()[:-100])
     with pytest.raises(HbcError, match=r"shard-1.parquet .*rebuild it: rm "):
-        records.check_footers([path], "rm {path}")
+        tables.check_footers([path], "rm {path}")
 
 
 def _spec_with_world_geom(**geom):
@@ -195,8 +195,8 @@ def _spec_with_world_geom(**geom):
 
 
 def test_the_floor_is_what_the_feet_can_touch():
-    from hbc.model import build
-    from hbc.stance import ground_gap
+    from hbc.model.build import build
+    from hbc.model.stance import ground_gap
 
     model, profile, _ = build("myofullbody")
     data = mujoco.MjData(model)
@@ -213,8 +213,8 @@ def test_the_floor_is_what_the_feet_can_touch():
 
 
 def test_a_model_without_a_floor_the_feet_can_touch_is_an_error():
-    from hbc.model import build
-    from hbc.stance import ground_gap
+    from hbc.model.build import build
+    from hbc.model.stance import ground_gap
 
     model, profile, _ = build("myofullbody")
     for g in range(model.ngeom):
@@ -229,8 +229,8 @@ def test_a_model_without_a_floor_the_feet_can_touch_is_an_error():
 def test_head_equal_to_pelvis_is_refused():
     import yaml
 
-    from hbc.model import load_model
-    from hbc.profile import resolve
+    from hbc.model.build import load_model
+    from hbc.model.profile import resolve
 
     raw = yaml.safe_load(PROFILE.read_text())
     raw["bodies"]["head"] = raw["bodies"]["pelvis"]
@@ -242,7 +242,7 @@ def test_a_profile_needs_no_model_key_with_a_model_path(tmp_path):
     import musclemimic_models
     import yaml
 
-    from hbc.model import build
+    from hbc.model.build import build
 
     raw = yaml.safe_load(PROFILE.read_text())
     del raw["model"]
@@ -256,7 +256,7 @@ def test_a_profile_needs_no_model_key_with_a_model_path(tmp_path):
 
 
 def test_config_hash_ignores_the_thread_count():
-    from hbc.config import config_from_dict
+    from hbc.core.config import config_from_dict
 
     one, many = config_from_dict({"planner": {"threads": 1}}), config_from_dict({"planner": {"threads": 0}})
     assert one.digest() == many.digest()
@@ -266,27 +266,27 @@ def test_config_hash_ignores_the_thread_count():
 def test_a_summary_and_frames_of_different_runs_are_refused(tmp_path):
     import pyarrow.parquet as pq
 
-    from hbc.render import load_trial
+    from hbc.analysis.render import load_trial
 
     out = tmp_path / "t.parquet"
     assert main(["simulate", "--quiet", "--seed", "1", "--duration", "0.05", "--out", str(out),
                  "--set", "planner.particles=2", "--set", "planner.top_k=1", "--set", "planner.horizon=0.012"]) == 0
     assert load_trial(str(out)).row["seed"] == 1
-    assert pq.read_schema(out).metadata[b"hbc.record_id"] == pq.read_schema(records.frames_path(out)).metadata[
+    assert pq.read_schema(out).metadata[b"hbc.record_id"] == pq.read_schema(tables.frames_path(out)).metadata[
         b"hbc.record_id"]
     # a run killed between its two renames: new frames beside the old summary
-    frames = records.read_table(records.frames_path(out))
-    records.write_parquet(records.frames_path(out), records.with_metadata(frames, {"record_id": "another-run"}))
+    frames = tables.read_table(tables.frames_path(out))
+    tables.write_parquet(tables.frames_path(out), tables.with_metadata(frames, {"record_id": "another-run"}))
     with pytest.raises(HbcError, match="not from the same run"):
         load_trial(str(out))
 
 
 def test_a_shard_checked_whole_is_not_read_again_until_it_changes(tmp_path, monkeypatch):
-    from hbc import database
+    from hbc.records import database
 
     trials, frames = tmp_path / "trials.parquet", tmp_path / "frames.parquet"
-    records.write_parquet(trials, records.trial_table([{"trial_id": "a"}]))
-    records.write_parquet(frames, pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}))
+    tables.write_parquet(trials, tables.trial_table([{"trial_id": "a"}]))
+    tables.write_parquet(frames, pa.table({"trial_id": ["a"] * 50_000, "x": np.random.default_rng(1).normal(size=50_000)}))
     database.connect([trials], [frames]).close()
     assert (tmp_path / ".frames.parquet.verified").is_file()
     import pyarrow.parquet as pq

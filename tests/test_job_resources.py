@@ -2,8 +2,8 @@ import math
 
 import pytest
 
-from hbc import job_resources as resources
-from hbc.config import effective_config
+from hbc.core.config import effective_config
+from hbc.study import job_resources as resources
 
 
 def test_requests_scale_with_the_planner_work_and_the_trials():

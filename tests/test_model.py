@@ -2,8 +2,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from hbc.errors import HbcError
-from hbc.model import Condition, build, condition_by_name, load_model
+from hbc.core.errors import HbcError
+from hbc.model.build import Condition, build, condition_by_name, load_model
 
 
 def test_healthy_model_is_the_model_as_it_loads():
@@ -41,7 +41,7 @@ def test_a_relative_model_path_with_dotdot_loads(ms_human_path, tmp_path, monkey
         pytest.skip("MS-Human-700 not found")
     import os
 
-    from hbc.model import load_model
+    from hbc.model.build import load_model
 
     monkeypatch.chdir(tmp_path)
     rel = os.path.relpath(ms_human_path, tmp_path)
@@ -50,12 +50,12 @@ def test_a_relative_model_path_with_dotdot_loads(ms_human_path, tmp_path, monkey
 
 
 def test_a_profiles_contact_settings_reach_the_trial_and_rollout_models(tmp_path):
-    from hbc.model import contact_record
-    from hbc.profile import load_profile_file
-    from hbc.rollout_model import rollout_model
-    from hbc.trial_setup import prepare
-
     import yaml
+
+    from hbc.control.rollout_model import rollout_model
+    from hbc.model.build import contact_record
+    from hbc.model.profile import load_profile_file
+    from hbc.trial.setup import prepare
 
     raw = load_profile_file("myofullbody")
     assert contact_record(load_model("myofullbody")) == {"cone": "pyramidal", "impratio": 1.0, "noslip_iterations": 0,

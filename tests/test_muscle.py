@@ -2,8 +2,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from hbc import muscle
-from hbc.model import load_model
+from hbc.model import muscle
+from hbc.model.build import load_model
 
 
 @pytest.fixture(scope="module", params=["myofullbody", "ms-human-700"])

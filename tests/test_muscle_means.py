@@ -5,9 +5,10 @@ import polars as pl
 import pyarrow as pa
 import pytest
 
-from hbc import analysis, claims, database
-from hbc.muscle_means import group_means, muscle_groups, shard_means
-from hbc.records import trial_table, with_metadata, write_parquet
+from hbc.analysis import claims, statistics
+from hbc.records import database
+from hbc.records.muscle_means import group_means, muscle_groups, shard_means
+from hbc.records.tables import trial_table, with_metadata, write_parquet
 
 MUSCLES = ["ta_l", "sol_l", "sol_r"]
 
@@ -107,7 +108,7 @@ def test_emg_summary_and_claims_rms_over_sides_and_trials():
                          "muscle": ["ta", "sol_l", "sol_r"] * 2,
                          "rms_activation": [0.1, 0.3, 0.0, 0.1, 0.1, 0.1]})
     groups = {"ta": ["ta"], "sol": ["sol_l", "sol_r"]}
-    out = {r["muscle"]: r for r in analysis.emg_summary(rows, groups)}
+    out = {r["muscle"]: r for r in statistics.emg_summary(rows, groups)}
     assert out["ta"]["rms_activation_pct"] == pytest.approx(10.0)
     assert out["sol"]["rms_activation_pct"] == pytest.approx(12.5)  # mean of 15 and 10
     assert out["ta"]["share_pct"] == pytest.approx(100 * 10 / 22.5)

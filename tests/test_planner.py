@@ -1,7 +1,7 @@
 import numpy as np
 
-from hbc.config import PlannerConfig
-from hbc.planner import MPPI
+from hbc.control.mppi import MPPI
+from hbc.core.config import PlannerConfig
 
 
 def test_mppi_finds_the_minimum_of_a_quadratic():

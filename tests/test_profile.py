@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 import yaml
 
-from hbc.errors import HbcError, ProfileError
-from hbc.model import build, place_on_ground
-from hbc.profile import builtin_profiles, load_profile_file
-from hbc.stance import ground_gap, com_offset
+from hbc.core.errors import HbcError, ProfileError
+from hbc.model.build import build, place_on_ground
+from hbc.model.profile import builtin_profiles, load_profile_file
+from hbc.model.stance import com_offset, ground_gap
 
 
 def test_shipped_profiles():
@@ -35,7 +35,7 @@ def test_ms_human_700_profile(ms_human_path):
 
 
 def test_profile_settings_sit_between_defaults_and_the_user(ms_human_path):
-    from hbc.config import effective_config
+    from hbc.core.config import effective_config
 
     if ms_human_path is None:
         pytest.skip("MS-Human-700 not found")
@@ -77,8 +77,8 @@ def test_a_profile_naming_what_the_model_lacks_fails_at_load(tmp_path, edit, mes
 
 
 def test_a_stance_term_needs_support_points_that_name_their_foot(tmp_path):
-    from hbc.errors import ConfigError
-    from hbc.trial_setup import prepare
+    from hbc.core.errors import ConfigError
+    from hbc.trial.setup import prepare
 
     def unnamed(r):
         for i, point in enumerate(r["support_points"]):

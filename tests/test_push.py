@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from hbc.errors import ConfigError, HbcError
-from hbc.model import Condition
-from hbc.push import Push
-from hbc.runner import run_seed
-from hbc.summary import condition_changes
-from hbc.trial_setup import prepare
+from hbc.core.errors import ConfigError, HbcError
+from hbc.model.build import Condition
+from hbc.model.push import Push
+from hbc.study.runner import run_seed
+from hbc.trial.setup import prepare
+from hbc.trial.summary import condition_changes
 
 FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.02, "execution": 0.02, "threads": 1}}
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from hbc import push_curve
-from hbc.errors import ConfigError
+from hbc.analysis import push_curve
+from hbc.core.errors import ConfigError
 
 SPEC = {"levels": [{"force": 40, "duration": 0.2}, {"force": 80, "duration": 0.2}], "trials": 3,
         "time": 1.0, "directions": ["forward", "left"], "devices": ["none", "optimised"]}
@@ -105,6 +105,7 @@ def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
     import subprocess
 
     import polars as pl
+
     from workflow_util import SNAKEMAKE, copy_workflow
 
     wd = copy_workflow(tmp_path / "wf")
@@ -139,7 +140,7 @@ def test_the_workflow_runs_the_curve_on_the_same_seeds_at_every_level(tmp_path):
 
 def test_the_figure_draws_a_level_where_every_trial_stood():
     # the Wilson bound of 10 of 10 is 0.9999999999999999, below the rate itself
-    from hbc import figures
+    from hbc.analysis import figures
     rows = [{"device": dev, "direction": "forward", "level": k, "impulse": imp, "stood": s}
             for dev in ("none", "fixed") for k, (imp, s) in enumerate([(8.0, True), (23.0, False)]) for _ in range(10)]
     rates = push_curve.level_rates(rows)

@@ -3,9 +3,9 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from hbc import records
-from hbc.errors import HbcError
-from hbc.trial import Frames
+from hbc.core.errors import HbcError
+from hbc.records import tables
+from hbc.trial.frames import Frames
 
 
 def _frames(n=3, nq=4, nm=2):
@@ -31,12 +31,12 @@ def _frames(n=3, nq=4, nm=2):
 
 
 def test_frames_round_trip_through_parquet(tmp_path):
-    table = records.with_metadata(records.frames_table("m/healthy/1", _frames()), {"muscles": ["a", "b"]})
+    table = tables.with_metadata(tables.frames_table("m/healthy/1", _frames()), {"muscles": ["a", "b"]})
     path = tmp_path / "t.frames.parquet"
-    records.write_parquet(path, table)
-    back = records.read_table(path)
-    assert back.schema.equals(records.FRAME_SCHEMA, check_metadata=False)
-    assert records.metadata(back)["muscles"] == ["a", "b"]
+    tables.write_parquet(path, table)
+    back = tables.read_table(path)
+    assert back.schema.equals(tables.FRAME_SCHEMA, check_metadata=False)
+    assert tables.metadata(back)["muscles"] == ["a", "b"]
     rows = back.to_pylist()
     assert [r["com_inside"] for r in rows] == [True, True, False]
     assert rows[2]["qpos"] == [2.0, 3.0, 4.0, 5.0]
@@ -49,16 +49,16 @@ def test_frames_without_an_exoskeleton_have_empty_exo_lists():
     f = _frames()
     f.exo_torque.clear()
     f.exo_power.clear()
-    rows = records.frames_table("m/healthy/1", f).to_pylist()
+    rows = tables.frames_table("m/healthy/1", f).to_pylist()
     assert all(r["exo_torque"] == [] and r["exo_power"] == [] for r in rows)
 
 
 def test_trial_rows_follow_the_schema(tmp_path):
-    row = {f.name: None for f in records.TRIAL_SCHEMA}
+    row = {f.name: None for f in tables.TRIAL_SCHEMA}
     row.update(trial_id="x", model="myofullbody", condition="healthy", seed=3, outcome="stood")
-    records.write_parquet(tmp_path / "t.parquet", records.trial_table([row]))
+    tables.write_parquet(tmp_path / "t.parquet", tables.trial_table([row]))
     back = pq.read_table(tmp_path / "t.parquet")
-    assert back.schema.equals(records.TRIAL_SCHEMA, check_metadata=False)
+    assert back.schema.equals(tables.TRIAL_SCHEMA, check_metadata=False)
     assert back.to_pylist()[0]["seed"] == 3
 
 
@@ -68,7 +68,7 @@ def test_a_failed_write_leaves_no_file(tmp_path, monkeypatch):
 
     monkeypatch.setattr(pq, "write_table", boom)
     with pytest.raises(KeyboardInterrupt):
-        records.write_parquet(tmp_path / "x.parquet", pa.table({"a": [1]}))
+        tables.write_parquet(tmp_path / "x.parquet", pa.table({"a": [1]}))
     assert list(tmp_path.iterdir()) == []
 
 
@@ -76,21 +76,21 @@ def test_unreadable_or_missing_file_is_named(tmp_path):
     bad = tmp_path / "broken.parquet"
     bad.write_bytes(b"not parquet at all")
     with pytest.raises(HbcError, match="broken.parquet"):
-        records.read_table(bad)
+        tables.read_table(bad)
     with pytest.raises(HbcError, match="missing.parquet"):
-        records.read_table(tmp_path / "missing.parquet")
+        tables.read_table(tmp_path / "missing.parquet")
 
 
 def test_frames_path():
-    assert records.frames_path("out/trial.parquet").name == "trial.frames.parquet"
+    assert tables.frames_path("out/trial.parquet").name == "trial.frames.parquet"
 
 
 def test_stored_frames_every_kth_and_the_last():
     f = _frames(n=12)
-    table = records.frames_table("m/healthy/1", f, every=5)
+    table = tables.frames_table("m/healthy/1", f, every=5)
     assert table.column("frame").to_pylist() == [0, 5, 10, 11]
     assert table.column("time").to_pylist() == pytest.approx([0.0, 0.01, 0.02, 0.022])
-    assert records.frames_table("m/healthy/1", f).num_rows == 12
+    assert tables.frames_table("m/healthy/1", f).num_rows == 12
 
 
 def test_stored_precision_of_the_frames(tmp_path):
@@ -101,8 +101,8 @@ def test_stored_precision_of_the_frames(tmp_path):
     f.muscle_force[0] = forces.astype(np.float32)
     f.qpos[0] = np.pi * np.arange(4)
     path = tmp_path / "t.frames.parquet"
-    records.write_parquet(path, records.frames_table("m/healthy/1", f))
-    back = records.read_table(path)
+    tables.write_parquet(path, tables.frames_table("m/healthy/1", f))
+    back = tables.read_table(path)
     assert back.schema.field("qvel").type == pa.list_(pa.float32())
     assert back.column("qpos").to_pylist()[0] == list(np.pi * np.arange(4))  # float64, bit for bit
     stored = np.array(back.column("muscle_force").to_pylist()[0])

@@ -13,9 +13,9 @@ import numpy as np
 import pyarrow as pa
 import pytest
 
-from hbc import database, manifest, records
 from hbc.cli import main
-from hbc.errors import ConfigError, HbcError
+from hbc.core.errors import ConfigError, HbcError
+from hbc.records import database, manifest, tables
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -27,10 +27,10 @@ def _files(folder: Path) -> set[str]:
 def _shard(results: Path, kind: str, condition: str, k: int, key: str, rows: int = 3) -> str:
     rel = f"{kind}/condition={condition}/shard-{k}.parquet"
     ids = [f"{condition}/{k}/{i}" for i in range(rows)]
-    table = (records.trial_table([{"trial_id": t, "seed": i} for i, t in enumerate(ids)]) if kind == "trials"
+    table = (tables.trial_table([{"trial_id": t, "seed": i} for i, t in enumerate(ids)]) if kind == "trials"
              else pa.table({"trial_id": [ids[i % rows] for i in range(30_000)],  # pages a byte can hit
                             "com_z": np.random.default_rng(k).normal(size=30_000)}))
-    records.write_parquet(results / rel, records.with_metadata(table, {"shard_key": key}))
+    tables.write_parquet(results / rel, tables.with_metadata(table, {"shard_key": key}))
     return rel
 
 
@@ -96,7 +96,7 @@ def test_a_damaged_shard_hint_is_the_command_of_its_study(tmp_path):
 
 
 def test_the_hint_names_the_options_the_run_was_started_with():
-    from hbc.study_plan import run_command
+    from hbc.study.plan import run_command
 
     assert run_command() == "snakemake --cores 2"
     assert run_command([Path.cwd() / "my changes.yaml"], {"study": "config/tiny.yaml", "model_path": "/m/x.xml"}) == (
@@ -113,14 +113,14 @@ def _flip_a_byte_keeping_the_mtime(path: Path) -> None:
 
 def test_a_flipped_byte_with_its_size_and_mtime_restored_is_found(tmp_path):
     path = tmp_path / "frames.parquet"
-    records.write_parquet(path, pa.table({"x": np.random.default_rng(0).normal(size=50_000)}))
-    records.verify_parquet([path], remember=True)
+    tables.write_parquet(path, pa.table({"x": np.random.default_rng(0).normal(size=50_000)}))
+    tables.verify_parquet([path], remember=True)
     size, mtime = path.stat().st_size, path.stat().st_mtime_ns
     time.sleep(0.01)  # a later inode change time
     _flip_a_byte_keeping_the_mtime(path)
     assert (path.stat().st_size, path.stat().st_mtime_ns) == (size, mtime)
     with pytest.raises(HbcError, match="damaged Parquet file"):
-        records.verify_parquet([path], remember=True)
+        tables.verify_parquet([path], remember=True)
 
 
 def test_a_query_verifies_the_files_it_reads(tmp_path, capsys):
@@ -214,7 +214,7 @@ BAD_PUSHES = [
 
 @pytest.mark.parametrize("push, message", BAD_PUSHES, ids=[m[:20] for _, m in BAD_PUSHES])
 def test_a_push_that_is_not_a_finite_number_in_range_is_refused(push, message):
-    from hbc.study import condition_from_spec
+    from hbc.study.design import condition_from_spec
 
     with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("(", r"\(")):
         condition_from_spec("pushed", {"push": push})
@@ -258,7 +258,7 @@ BAD_STUDIES = [
 
 @pytest.mark.parametrize("changes, message", BAD_STUDIES, ids=[m[:30] for _, m in BAD_STUDIES])
 def test_a_study_config_out_of_range_is_refused_before_any_job(changes, message, monkeypatch):
-    from hbc.study_plan import StudyPlan
+    from hbc.study.plan import StudyPlan
 
     monkeypatch.chdir(ROOT)
     with pytest.raises(ConfigError) as e:
@@ -267,7 +267,7 @@ def test_a_study_config_out_of_range_is_refused_before_any_job(changes, message,
 
 
 def test_condition_names_yaml_reads_as_numbers_or_booleans_are_refused(monkeypatch):
-    from hbc.study_plan import StudyPlan
+    from hbc.study.plan import StudyPlan
 
     monkeypatch.chdir(ROOT)
     for name in (1, True):
@@ -280,7 +280,7 @@ def test_condition_names_yaml_reads_as_numbers_or_booleans_are_refused(monkeypat
 def test_a_study_whose_frames_would_not_fit_on_the_disk_is_refused(monkeypatch):
     import shutil
 
-    from hbc.study_plan import StudyPlan
+    from hbc.study.plan import StudyPlan
 
     monkeypatch.chdir(ROOT)
     StudyPlan(_study())
@@ -338,9 +338,10 @@ def test_a_full_disk_is_one_line_and_the_old_files_stay(tmp_path, capsys, monkey
 
 
 def test_training_leaves_no_folder_in_the_temp_folder(tmp_path, monkeypatch):
-    from hbc.baselines import evaluate
-    from hbc.rl import SacSettings, train_sac
-    from hbc.trial_setup import prepare
+    from hbc.baselines.sac_settings import SacSettings
+    from hbc.baselines.training import train_sac
+    from hbc.study.baselines import evaluate
+    from hbc.trial.setup import prepare
 
     temp = tmp_path / "tmp"
     temp.mkdir()
@@ -353,7 +354,7 @@ def test_training_leaves_no_folder_in_the_temp_folder(tmp_path, monkeypatch):
 
 
 def test_the_plan_file_is_json_without_nan(tmp_path):
-    from hbc.study_plan import _json
+    from hbc.study.plan import _json
 
     with pytest.raises(ValueError):
         _json({"push": {"force": float("nan")}})

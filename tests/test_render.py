@@ -9,7 +9,7 @@ import imageio_ffmpeg
 import numpy as np
 from PIL import Image
 
-from hbc.study import trial_seed
+from hbc.study.design import trial_seed
 
 INJURED = f"myofullbody/injured/{trial_seed(1, 'healthy', 0)}"  # config/tiny.yaml: base seed 1, injured has the healthy seeds
 EXO_ON = f"myofullbody/exo_on/{trial_seed(1, 'push_test', 0)}"

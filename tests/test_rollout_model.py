@@ -1,15 +1,15 @@
-"""The rollouts' model with the arms welded (hbc/rollout_model.py) and replanning on deviation."""
+"""The rollouts' model with the arms welded (hbc/control/rollout_model.py) and replanning on deviation."""
 
 import mujoco
 import numpy as np
 import pytest
 
-from hbc.model import Condition
-from hbc.muscle import MuscleParams
-from hbc.rollout_model import rollout_model
-from hbc.runner import run_seed
-from hbc.trial import seeded_start
-from hbc.trial_setup import prepare
+from hbc.control.rollout_model import rollout_model
+from hbc.model.build import Condition
+from hbc.model.muscle import MuscleParams
+from hbc.model.start import seeded_start
+from hbc.study.runner import run_seed
+from hbc.trial.setup import prepare
 
 FAST = {"planner": {"particles": 4, "top_k": 2, "horizon": 0.04, "execution": 0.02, "threads": 1}}
 
@@ -75,12 +75,12 @@ def test_planning_on_deviation_with_no_tolerance_plans_every_execution():
 
 
 def test_a_terminal_term_adds_its_steps_and_changes_the_scores(injured):
-    from hbc import controllers
-    from hbc.config import apply_overrides
+    from hbc.core.config import apply_overrides
+    from hbc.study import registry
     costs = {}
     for t in (0.0, 0.02):
         s = injured.with_values(apply_overrides(FAST, [f"planner.terminal_time={t}"]))
-        hbc = controllers.make("hbc", s)
+        hbc = registry.make("hbc", s)
         data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
         rm, ro = hbc.rollout_model, hbc.rollouts
         state = np.empty(mujoco.mj_stateSize(rm.model, mujoco.mjtState.mjSTATE_INTEGRATION))
@@ -94,13 +94,13 @@ def test_a_terminal_term_adds_its_steps_and_changes_the_scores(injured):
 def test_the_heading_joint_velocity_stance_and_foot_travel_terms_reach_the_rollouts_welded_model(injured):
     """The same targets roll out the same motion, so each optional term can only add to the
     paper's cost; in the welded model it reads the rollout model's own pelvis and joints."""
-    from hbc import controllers
-    from hbc.config import apply_overrides
+    from hbc.core.config import apply_overrides
+    from hbc.study import registry
     costs = {}
     paper = ["cost.heading=0", "cost.stance=0"]  # MyoFullBody's profile sets both
     for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"], ["cost.stance=100"], ["cost.foot_travel=300"]):
         s = injured.with_values(apply_overrides(FAST, paper + extra))
-        hbc = controllers.make("hbc", s)
+        hbc = registry.make("hbc", s)
         assert hbc.rollout_model.reduced
         data = seeded_start(s.model, s.profile, np.random.default_rng(3), s.kinematics)
         rm, ro = hbc.rollout_model, hbc.rollouts

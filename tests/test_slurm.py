@@ -6,6 +6,7 @@ import re
 import subprocess
 
 import pytest
+
 from slurm_cluster import Cluster, why_not
 from workflow_util import SNAKEMAKE, assert_same_records, copy_workflow
 

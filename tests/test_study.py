@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from hbc import analysis
-from hbc.errors import ConfigError
-from hbc.study import condition_from_spec, shard_count, shard_indices, shard_plan, trial_seed
+from hbc.analysis import statistics
+from hbc.core.errors import ConfigError
+from hbc.study.design import condition_from_spec, shard_count, shard_indices, shard_plan, trial_seed
 
 
 def test_seed_depends_on_condition_and_index_not_on_shards():
@@ -39,7 +39,7 @@ def test_condition_spec():
 
 def test_body_frame_of_a_model_facing_minus_y():
     # MyoFullBody faces -y: a point 1 m further along -y is 1 m anterior; +x is its left
-    out = analysis.to_body_frame(np.array([[0.2, -1.0], [1.2, 0.0]]), np.array([0.2, 0.0]), [0, -1, 0])
+    out = statistics.to_body_frame(np.array([[0.2, -1.0], [1.2, 0.0]]), np.array([0.2, 0.0]), [0, -1, 0])
     np.testing.assert_allclose(out, [[1.0, 0.0], [0.0, 1.0]], atol=1e-12)
 
 
@@ -48,7 +48,7 @@ def test_highest_density_region_of_a_gaussian():
     rng = np.random.default_rng(0)
     sigma = 10.0
     pts = rng.normal([3.0, -2.0], sigma, (400_000, 2))
-    r = analysis.highest_density_region(pts, mass=0.5, bin_size=0.5)
+    r = statistics.highest_density_region(pts, mass=0.5, bin_size=0.5)
     assert r["area"] == pytest.approx(2 * np.pi * np.log(2) * sigma**2, rel=0.05)
     np.testing.assert_allclose(r["centroid"], [3.0, -2.0], atol=0.3)
     assert r["share"] == pytest.approx(0.5, abs=0.01)
@@ -59,7 +59,7 @@ def test_highest_density_region_of_a_gaussian():
 def test_highest_density_region_of_two_clusters_leaves_the_gap_out():
     rng = np.random.default_rng(1)
     pts = np.concatenate([rng.normal([0, 0], 1, (5000, 2)), rng.normal([50, 0], 1, (5000, 2))])
-    r = analysis.highest_density_region(pts, mass=0.5, bin_size=0.5)
+    r = statistics.highest_density_region(pts, mass=0.5, bin_size=0.5)
     assert r["area"] < 30  # two small discs, not the 50 mm between them
     assert r["extent"][0] > 45
 
@@ -71,7 +71,7 @@ def _pair(off, t_off, on, t_on):
 def test_paired_push_test_counts_mcnemar_and_standing_gain():
     pairs = ([_pair("fell", 2.0, "stood", 5.0)] * 6 + [_pair("stood", 5.0, "stood", 5.0)] * 2
              + [_pair("fell", 2.0, "fell", 3.0), _pair("fell", 3.0, "fell", 3.0)])
-    s = analysis.paired_outcomes(pairs)
+    s = statistics.paired_outcomes(pairs)
     assert (s["pairs"], s["both_stood"], s["only_with"], s["only_without"], s["neither"]) == (10, 2, 6, 0, 2)
     assert s["mcnemar_p"] == pytest.approx(2 * 0.5 ** 6)  # exact two-sided: 6 of 6 discordant one way
     diff = np.array([3.0] * 6 + [0, 0, 1, 0])
@@ -81,17 +81,17 @@ def test_paired_push_test_counts_mcnemar_and_standing_gain():
 
 
 def test_paired_push_test_without_discordant_pairs_or_with_one_pair():
-    s = analysis.paired_outcomes([_pair("stood", 5.0, "stood", 5.0)])
+    s = statistics.paired_outcomes([_pair("stood", 5.0, "stood", 5.0)])
     assert s["mcnemar_p"] == 1.0 and s["standing_gain_mean"] == 0.0 and np.isnan(s["standing_gain_low"])
-    s = analysis.paired_outcomes([_pair("diverged", 1.0, "fell", 2.0), _pair("fell", 1.0, "fell", 1.5)])
+    s = statistics.paired_outcomes([_pair("diverged", 1.0, "fell", 2.0), _pair("fell", 1.0, "fell", 1.5)])
     assert (s["neither"], s["only_with"], s["only_without"]) == (2, 0, 0)
 
 
 def test_standing_com_is_each_trials_com_in_its_own_body_frame():
+    from pathlib import Path
+
     import duckdb
     import polars as pl
-
-    from pathlib import Path
 
     sql = Path(__file__).resolve().parents[1] / "workflow/sql"
     con = duckdb.connect()
@@ -105,7 +105,7 @@ def test_standing_com_is_each_trials_com_in_its_own_body_frame():
                            "support_points": [[x + (1.0 if k in (3, 4, 5) else 0.0) * (i % 3 == 0) for i, x in
                                                enumerate(square)] for k in range(8)]})
     con.register("frames", frames.to_arrow())
-    trials, k, body = analysis.standing_com(con, sql / "standing_com.sql", sql / "start_points.sql", 0.5, ["a", "b"],
+    trials, k, body = statistics.standing_com(con, sql / "standing_com.sql", sql / "start_points.sql", 0.5, ["a", "b"],
                                             [0, -1, 0])
     # one row per standing trial, by condition; the fallen trial is left out
     assert trials.rows() == [(0, "m/a/1", "a"), (1, "m/b/1", "b")]
@@ -113,8 +113,8 @@ def test_standing_com_is_each_trials_com_in_its_own_body_frame():
     # facing -y: anterior is -y, left is +x; trial a/1 stands 1 m further along x
     centroid = {0: (1.1, 0.05), 1: (0.1, 0.05)}
     xy = frames.filter(pl.col("time") >= 0.5, pl.col("trial_id") != "m/a/2").sort("trial_id", "frame")
-    want = [analysis.to_body_frame(np.array([x, y]), centroid[j], [0, -1, 0]) * 1e3
+    want = [statistics.to_body_frame(np.array([x, y]), centroid[j], [0, -1, 0]) * 1e3
             for j, x, y in zip(k, xy["com_x"], xy["com_y"])]
     np.testing.assert_allclose(body, np.array(want), atol=1e-9)
-    regions, rows = analysis.balance_regions(trials, k, body, 0.5, 0.002)
+    regions, rows = statistics.balance_regions(trials, k, body, 0.5, 0.002)
     assert [(r["condition"], r["trials"], r["frames"]) for r in rows] == [("a", 1, 2), ("b", 1, 2)]

@@ -1,4 +1,4 @@
-"""The study check and the plan of a study's jobs (hbc/study.py, hbc/study_plan.py), without Snakemake."""
+"""The study check and the plan of a study's jobs (hbc/study/design.py, hbc/study/plan.py), without Snakemake."""
 
 from pathlib import Path
 from types import SimpleNamespace
@@ -7,11 +7,11 @@ import pytest
 import yaml
 from snakemake.utils import validate
 
-from hbc import job_resources as resources
-from hbc.config import merged, read_yaml
-from hbc.errors import ConfigError, HbcError
-from hbc.study import check_study, shard_plan
-from hbc.study_plan import StudyPlan
+from hbc.core.config import merged, read_yaml
+from hbc.core.errors import ConfigError, HbcError
+from hbc.study import job_resources as resources
+from hbc.study.design import check_study, shard_plan
+from hbc.study.plan import StudyPlan
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
@@ -106,7 +106,7 @@ def test_the_plan_of_the_tiny_study():
     assert set(plan.render_picks) == {"fall", "injured", "exo"}
     assert all((ROOT / p["sql"]).is_file() for p in plan.render_picks.values())
     assert plan.render_sql() == sorted({p["sql"] for p in plan.render_picks.values()})
-    # cluster requests are hbc/job_resources.py's, doubled on a second attempt
+    # cluster requests are hbc/study/job_resources.py's, doubled on a second attempt
     cfg = plan.planner_config("injured")
     assert plan.shard_runtime(w, 1) == resources.runtime_minutes("myofullbody", cfg, config["duration"])
     assert plan.shard_mem_mb(w, 2) == 2 * resources.memory_mb("myofullbody", config["duration"])

@@ -1,6 +1,6 @@
 import numpy as np
 
-from hbc import support
+from hbc.model import support
 
 
 def test_hull_drops_interior_points_and_is_counter_clockwise():

@@ -14,11 +14,12 @@ import polars as pl
 import pyarrow.parquet as pq
 import pytest
 import yaml
+
+from hbc.records.tables import file_metadata
+from hbc.study.design import trial_seed
+
 from replay import force_mismatch
 from workflow_util import ROOT, SNAKEMAKE, assert_same_records, snakemake
-
-from hbc.records import file_metadata
-from hbc.study import trial_seed
 
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
            "push_success", "push_glutei", "standing_duration", "sac_training"]
@@ -235,7 +236,7 @@ def test_the_readme_queries_still_run(study, capsys, monkeypatch):
 
 
 def test_the_claims_table_and_the_report(study, capsys, monkeypatch):
-    from hbc.claims import COLUMNS, CONTRADICTED, INCONCLUSIVE, SUPPORTED
+    from hbc.analysis.claims import COLUMNS, CONTRADICTED, INCONCLUSIVE, SUPPORTED
     from hbc.cli import main
 
     claims = pl.read_csv(study / "results/tables/claims.csv")
@@ -337,10 +338,10 @@ def test_lint_and_format():
 
 
 def test_jobs_ask_for_what_hbc_resources_computes(tmp_path):
-    from workflow_util import copy_workflow
+    from hbc.core.config import effective_config
+    from hbc.study import job_resources as resources
 
-    from hbc import job_resources as resources
-    from hbc.config import effective_config
+    from workflow_util import copy_workflow
 
     wd = copy_workflow(tmp_path / "wf")
     out = snakemake(wd, "-n", "--forceall").stdout

@@ -2,7 +2,7 @@
 #   snakemake --workflow-profile cluster/slurm --config study=config/paper.yaml \
 #             model_path=/path/to/ms-human-700/mj_fullbody_simple.xml
 # Each trial shard is one SLURM job; its cores, memory and minutes come from the rules
-# (hbc/job_resources.py scales them from measured figures, and a retry asks for more). The short
+# (hbc/study/job_resources.py scales them from measured figures, and a retry asks for more). The short
 # analysis rules run together as one job of the group `analysis`.
 executor: slurm
 jobs: 300                       # SLURM jobs queued or running at once

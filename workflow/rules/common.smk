@@ -1,10 +1,10 @@
-# Wiring only: what each rule gets from the study config is computed in hbc/study_plan.py.
+# Wiring only: what each rule gets from the study config is computed in hbc/study/plan.py.
 from snakemake.utils import min_version
 from snakemake.exceptions import WorkflowError
 
-from hbc.code_version import code_version
-from hbc.errors import HbcError
-from hbc.study_plan import StudyPlan, run_command
+from hbc.study.code_version import code_version
+from hbc.core.errors import HbcError
+from hbc.study.plan import StudyPlan, run_command
 
 min_version("9.0")
 
@@ -24,7 +24,7 @@ BASELINES = PLAN.baselines
 
 
 def hbc_code(script):
-    """A version of the hbc code a rule's script runs (hbc/code_version.py): as a param, a
+    """A version of the hbc code a rule's script runs (hbc/study/code_version.py): as a param, a
     change to that code reruns the rule and what depends on it."""
     return code_version(f"{workflow.basedir}/workflow/scripts/{script}")
 

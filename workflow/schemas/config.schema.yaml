@@ -29,7 +29,7 @@ properties:
   settings:
     type: object
     default: {}
-    description: controller/planner/cost settings (hbc/config.py), checked again by hbc
+    description: controller/planner/cost settings (hbc/core/config.py), checked again by hbc
   conditions:
     type: object
     minProperties: 1
@@ -56,7 +56,7 @@ properties:
             minimum: 0
         push:
           type: object
-          description: seeded horizontal pushes (hbc/push.py)
+          description: seeded horizontal pushes (hbc/model/push.py)
           additionalProperties: false
           required: [times, force, duration]
           properties:
@@ -71,7 +71,7 @@ properties:
               description: random (seeded, world frame), or relative to where the body faces
               enum: [random, forward, backward, left, right]
         exo:
-          description: the hip exoskeleton, "optimised" (the tuned gains) or its settings (hbc/exo.py)
+          description: the hip exoskeleton, "optimised" (the tuned gains) or its settings (hbc/model/device.py)
           oneOf:
             - {type: string, enum: [optimised]}
             - {type: object}
@@ -81,7 +81,7 @@ properties:
     type: object
     additionalProperties: false
     required: [levels, trials]
-    description: push-recovery curves (hbc/push_curve.py), one condition per level, direction and device, all on the same seeds
+    description: push-recovery curves (hbc/analysis/push_curve.py), one condition per level, direction and device, all on the same seeds
     properties:
       levels:
         type: array
@@ -111,26 +111,26 @@ properties:
         items: {enum: [none, optimised, fixed]}
       exo:
         type: object
-        description: the gains and settings of the `fixed` device (hbc/exo.py), e.g. a tuning's best_gains.json
+        description: the gains and settings of the `fixed` device (hbc/model/device.py), e.g. a tuning's best_gains.json
   baselines:
     type: object
     additionalProperties: false
     required: [controllers, trials, duration]
-    description: standing duration of HBC against baseline controllers (hbc/baselines.py)
+    description: standing duration of HBC against baseline controllers (hbc/study/baselines.py)
     properties:
       controllers:
         type: array
         minItems: 1
-        # names of hbc/controllers.py's CONTROLLERS registry, checked by hbc.study.check_study
+        # names of hbc/study/registry.py's CONTROLLERS registry, checked by hbc.study.design.check_study
         items: {type: string}
       trials: {type: integer, minimum: 1}
       duration: {type: number, exclusiveMinimum: 0}
       sac:
         type: object
-        description: SAC's training budget and settings (hbc/rl.py SacSettings); DynSyn trains on the same
+        description: SAC's training budget and settings (hbc/baselines/sac.py SacSettings); DynSyn trains on the same
       dynsyn:
         type: object
-        description: DynSyn's muscle groups and weights (hbc/dynsyn.py DynSynSettings)
+        description: DynSyn's muscle groups and weights (hbc/baselines/dynsyn.py DynSynSettings)
   exoskeleton:
     type: object
     additionalProperties: false
@@ -138,7 +138,7 @@ properties:
     properties:
       device:
         type: object
-        description: torque_limit, kd_t, tilt_sigma, tilt_range and any fixed gains (hbc/exo.py)
+        description: torque_limit, kd_t, tilt_sigma, tilt_range and any fixed gains (hbc/model/device.py)
       bounds:
         type: object
         description: gain -> [low, high], the box Bayesian optimisation searches
@@ -160,7 +160,7 @@ properties:
           workers: {type: integer, minimum: 1, default: 2}
           objective:
             enum: [cost, standing_time]
-            description: a candidate's score, −(mean cumulative balance cost) or the mean standing time (hbc/exo_tuning.py)
+            description: a candidate's score, −(mean cumulative balance cost) or the mean standing time (hbc/tuning/exo.py)
           batch:
             type: integer
             minimum: 1

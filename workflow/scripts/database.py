@@ -1,8 +1,8 @@
 """results/hbc.duckdb: views trials, frames, events and muscle_means over the shards (rule
 database)."""
 
-from hbc import database
-from hbc.workflow_script import job_of
+from hbc.records import database
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 inputs = snakemake.input

@@ -3,9 +3,9 @@
 import json
 import sys
 
-from hbc.dynsyn import DynSynSettings, build_groups
-from hbc.trial_setup import prepare
-from hbc.workflow_script import job_of
+from hbc.baselines.dynsyn import DynSynSettings, build_groups
+from hbc.study.workflow_script import job_of
+from hbc.trial.setup import prepare
 
 snakemake = job_of(globals())
 params = snakemake.params

@@ -2,11 +2,12 @@
 
 import polars as pl
 
-from hbc import analysis, database, figures, muscle_means
-from hbc.muscle_means import muscle_groups
-from hbc.profile import load_profile_file
-from hbc.records import file_metadata, write_dataframe
-from hbc.workflow_script import job_of
+from hbc.analysis import figures, statistics
+from hbc.model.profile import load_profile_file
+from hbc.records import database, muscle_means
+from hbc.records.muscle_means import muscle_groups
+from hbc.records.tables import file_metadata, write_dataframe
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 
@@ -16,7 +17,7 @@ groups = muscle_groups(file_metadata(inputs.muscles[0])["muscles"], profile["mus
                        {g: [(g, "left"), (g, "right")] for g in profile["emg_muscles"]})
 con = database.connect(inputs.trials, [], inputs.muscles)
 rows = muscle_means.query(con, inputs.sql, groups, "standing", params.conditions, stood_only=True)
-summary = analysis.emg_summary(rows, groups)
+summary = statistics.emg_summary(rows, groups)
 reference = pl.read_csv(inputs.reference).to_dicts()
 write_dataframe(outputs.data, pl.DataFrame(summary, schema_overrides={"rms_activation_pct": pl.Float64}))
 figures.save(figures.emg(summary, reference, list(profile["emg_muscles"])), outputs.png, outputs.pdf)

@@ -3,9 +3,9 @@
 import json
 import sys
 
-from hbc.baselines import evaluate
-from hbc.rl import SacSettings
-from hbc.workflow_script import job_of
+from hbc.baselines.sac_settings import SacSettings
+from hbc.study.baselines import evaluate
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 params, wildcards = snakemake.params, snakemake.wildcards

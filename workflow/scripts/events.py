@@ -1,8 +1,8 @@
 """The events table and the fall summary per condition (rule events)."""
 
-from hbc import database
-from hbc.records import write_dataframe
-from hbc.workflow_script import job_of
+from hbc.records import database
+from hbc.records.tables import write_dataframe
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 inputs, outputs = snakemake.input, snakemake.output

@@ -2,8 +2,8 @@
 
 import polars as pl
 
-from hbc import figures
-from hbc.workflow_script import job_of
+from hbc.analysis import figures
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 

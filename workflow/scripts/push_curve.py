@@ -1,17 +1,18 @@
 """Push-recovery curves: standing against impulse per device and direction, the logistic fit
 and its thresholds, and the glutei with and without the device (rule push_curve;
-hbc/push_curve.py)."""
+hbc/analysis/push_curve.py)."""
 
 import json
 
 import polars as pl
 
-from hbc import database, figures, muscle_means
-from hbc.muscle_means import group_means, muscle_groups
-from hbc.profile import load_profile_file
-from hbc.push_curve import GLUTEI_COLUMNS, fit_curves, glutei_pairs, level_rates
-from hbc.records import file_metadata, write_dataframe
-from hbc.workflow_script import job_of
+from hbc.analysis import figures
+from hbc.analysis.push_curve import GLUTEI_COLUMNS, fit_curves, glutei_pairs, level_rates
+from hbc.model.profile import load_profile_file
+from hbc.records import database, muscle_means
+from hbc.records.muscle_means import group_means, muscle_groups
+from hbc.records.tables import file_metadata, write_dataframe
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params

@@ -2,11 +2,12 @@
 
 import polars as pl
 
-from hbc import analysis, database, figures, muscle_means
-from hbc.muscle_means import group_means, muscle_groups
-from hbc.profile import load_profile_file
-from hbc.records import file_metadata, write_dataframe
-from hbc.workflow_script import job_of
+from hbc.analysis import figures, statistics
+from hbc.model.profile import load_profile_file
+from hbc.records import database, muscle_means
+from hbc.records.muscle_means import group_means, muscle_groups
+from hbc.records.tables import file_metadata, write_dataframe
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 
@@ -14,10 +15,10 @@ inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
 names = {"without": params.without, "with_exo": params.with_exo}
 con = database.connect(inputs.trials, [], inputs.muscles)
 outcomes = database.run_sql_file(con, inputs.outcomes_sql, names).to_dicts()
-success = analysis.success_rates(outcomes, params.without)
+success = statistics.success_rates(outcomes, params.without)
 write_dataframe(outputs.success, pl.DataFrame(success))
 pairs = database.run_sql_file(con, inputs.pairs_sql, names).to_dicts()
-paired = analysis.paired_outcomes(pairs)
+paired = statistics.paired_outcomes(pairs)
 write_dataframe(outputs.paired, pl.DataFrame([paired]))
 figures.save(figures.push_success(success, pairs, paired), outputs.success_png, outputs.success_pdf)
 

@@ -2,11 +2,12 @@
 
 import polars as pl
 
-from hbc import database, figures, muscle_means
-from hbc.muscle_means import group_means, muscle_groups
-from hbc.profile import load_profile_file
-from hbc.records import file_metadata, write_dataframe
-from hbc.workflow_script import job_of
+from hbc.analysis import figures
+from hbc.model.profile import load_profile_file
+from hbc.records import database, muscle_means
+from hbc.records.muscle_means import group_means, muscle_groups
+from hbc.records.tables import file_metadata, write_dataframe
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 

@@ -7,10 +7,10 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
 
-from hbc.database import connect
-from hbc.model import build
-from hbc.render import load_trial_from, render, view_of
-from hbc.workflow_script import job_of
+from hbc.analysis.render import load_trial_from, render, view_of
+from hbc.model.build import build
+from hbc.records.database import connect
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params

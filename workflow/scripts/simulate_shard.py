@@ -4,10 +4,10 @@ import json
 import sys
 from pathlib import Path
 
-from hbc.config import merged
-from hbc.errors import HbcError
-from hbc.study import run_shard
-from hbc.workflow_script import job_of
+from hbc.core.config import merged
+from hbc.core.errors import HbcError
+from hbc.study.design import run_shard
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 params, wildcards, inputs, outputs = snakemake.params, snakemake.wildcards, snakemake.input, snakemake.output

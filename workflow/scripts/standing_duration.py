@@ -2,9 +2,9 @@
 
 import polars as pl
 
-from hbc import figures
-from hbc.records import write_dataframe
-from hbc.workflow_script import job_of
+from hbc.analysis import figures
+from hbc.records.tables import write_dataframe
+from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
 

@@ -6,10 +6,11 @@ import json
 import sys
 from pathlib import Path
 
-from hbc.dynsyn import DynSynSettings, read_groups
-from hbc.rl import SacSettings, train_sac
-from hbc.trial_setup import prepare
-from hbc.workflow_script import job_of
+from hbc.baselines.dynsyn import DynSynSettings, read_groups
+from hbc.baselines.sac_settings import SacSettings
+from hbc.baselines.training import train_sac
+from hbc.study.workflow_script import job_of
+from hbc.trial.setup import prepare
 
 snakemake = job_of(globals())
 params, inputs, outputs = snakemake.params, snakemake.input, snakemake.output

@@ -2,8 +2,8 @@
 
 import sys
 
-from hbc.exo_tuning import tune_study
-from hbc.workflow_script import job_of
+from hbc.study.workflow_script import job_of
+from hbc.tuning.exo import tune_study
 
 snakemake = job_of(globals(), append=True)  # a resumed tuning keeps its log
 params, outputs = snakemake.params, snakemake.output

@@ -1,2 +1,2 @@
--- The events table: one row per trial (view `events`, hbc/sql/views.sql).
+-- The events table: one row per trial (view `events`, hbc/records/sql/views.sql).
 SELECT * FROM events ORDER BY condition, seed;

@@ -1,5 +1,5 @@
 -- Per-trial means of the muscles named in $muscles over the period $period (standing,
--- before_fall, before_push or after_push; hbc/muscle_means.py), in the trials of
+-- before_fall, before_push or after_push; hbc/records/muscle_means.py), in the trials of
 -- $conditions, only those that stood when $stood_only.
 SELECT m.condition, m.trial_id, m.muscle, m.frames, m.mean_force, m.mean_activation, m.rms_activation
 FROM muscle_means m

@@ -1,0 +1,234 @@
+"""Model profiles: the bodies, points, joints, muscles and regions HBC uses, by name.
+
+A profile is a YAML file (shipped ones live in hbc/model/profiles/); resolving it against a
+compiled model turns names into ids and fails on the first name the model lacks.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import functools
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from hbc.core.errors import ProfileError
+from hbc.model.mujoco_tools import object_id
+
+REGIONS = ("head", "trunk", "pelvis", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
+_REQUIRED = ("name", "bodies", "support_points", "planned_joints", "posture", "start",
+             "muscles", "emg_muscles", "hip_flexion", "regions")
+
+
+def builtin_profiles() -> list[str]:
+    return sorted(p.name[:-5] for p in resources.files("hbc.model.profiles").iterdir() if p.name.endswith(".yaml"))
+
+
+def load_profile_file(name_or_path: str | Path) -> dict[str, Any]:
+    """The raw profile mapping of a shipped profile name or a YAML path."""
+    text = str(name_or_path)
+    if text in builtin_profiles():
+        source = resources.files("hbc.model.profiles").joinpath(f"{text}.yaml")
+        where = f"profile {text}"
+    else:
+        source = Path(text)
+        where = f"profile {text}"
+        if source.suffix not in (".yaml", ".yml"):
+            raise ProfileError(f"unknown model or profile {text!r} (known: {', '.join(builtin_profiles())}, or a .yaml path)")
+        if not source.is_file():
+            raise ProfileError(f"{where}: file not found")
+    from hbc.core.config import read_yaml
+    from hbc.core.errors import ConfigError
+
+    try:
+        raw = read_yaml(source, "profile")
+    except ConfigError as e:
+        raise ProfileError(str(e)) from None
+    if not isinstance(raw, dict):
+        raise ProfileError(f"{where}: expected a mapping at the top level")
+    for key in _REQUIRED:
+        if key not in raw:
+            raise ProfileError(f"{where}: missing key {key!r}")
+    return raw
+
+
+@dataclass(frozen=True)
+class SupportPoint:
+    name: str
+    body: int
+    pos: np.ndarray  # position in the body's frame (a site's, or the profile's pos)
+    contact_bodies: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A profile resolved against one compiled model."""
+
+    name: str
+    raw: dict[str, Any]
+    forward: np.ndarray
+    head: int
+    pelvis: int
+    feet: tuple[int, ...]
+    support_points: tuple[SupportPoint, ...]
+    planned_joints: tuple[str, ...]
+    planned_qpos: np.ndarray  # qpos address of each planned joint
+    planned_range: np.ndarray  # (nz, 2) joint limits
+    planned_sigma: np.ndarray
+    q_ref: np.ndarray  # natural standing posture, full qpos
+    imitation_qpos: np.ndarray  # qpos addresses compared with q_ref in C_I
+    imitation_dof: np.ndarray  # the same joints' dof addresses (the joint-velocity term)
+    perturbation_std: float
+    ground_clearance: float
+    muscle_groups: dict[str, dict[str, np.ndarray]]  # group -> side -> actuator ids
+    emg_muscles: tuple[str, ...]
+    hip_flexion: dict[str, int]  # side -> joint id
+    body_region: tuple[str, ...]  # region of every body ("world" for body 0)
+
+    @property
+    def nz(self) -> int:
+        return len(self.planned_joints)
+
+    @functools.cached_property
+    def support_bodies(self) -> np.ndarray:
+        return np.array([p.body for p in self.support_points])
+
+    @functools.cached_property
+    def support_local(self) -> np.ndarray:
+        """(m, 3) each support point in its body's frame."""
+        return np.stack([p.pos for p in self.support_points])
+
+    @functools.cached_property
+    def feet_points(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Support points of the right and of the left foot (by the names' _r/_l suffix), or
+        None when the names do not say."""
+        right = [i for i, p in enumerate(self.support_points) if p.name.endswith("_r")]
+        left = [i for i, p in enumerate(self.support_points) if p.name.endswith("_l")]
+        return (np.array(right), np.array(left)) if right and left else None
+
+    def muscle_ids(self, group: str, side: str | None = None) -> np.ndarray:
+        sides = self.muscle_groups[group]
+        if side is None:
+            return np.concatenate([sides["left"], sides["right"]])
+        return sides[side]
+
+
+def _id(model, kind: str, name: str, where: str) -> int:
+    return object_id(model, kind, name, f"profile {where}", ProfileError)
+
+
+def root_joints(model: mujoco.MjModel) -> np.ndarray:
+    """Joints that move the whole body: a free joint, or the joints of the first
+    body under the world that carry no muscle moment (MS-Human-700's pelvis_t*/tilt...)."""
+    roots = [j for j in range(model.njnt) if model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    if roots:
+        return np.array(roots)
+    first = [j for j in range(model.njnt) if model.body_parentid[model.jnt_bodyid[j]] == 0]
+    return np.array(first, dtype=int)
+
+
+def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
+    where = raw.get("name", "?")
+    b = raw["bodies"]
+    for key in ("head", "pelvis", "feet"):
+        if key not in b:
+            raise ProfileError(f"profile {where}: bodies.{key} missing")
+    head = _id(model, "body", b["head"], where)
+    pelvis = _id(model, "body", b["pelvis"], where)
+    if head == pelvis:  # C_R would be the constant 300 · (1 − 0)
+        raise ProfileError(f"profile {where}: bodies.head and bodies.pelvis are the same body {b['head']!r}; "
+                           "the rotation cost needs the head-minus-pelvis direction (a model without a head: "
+                           "point head at the top of the trunk)")
+    feet = tuple(_id(model, "body", n, where) for n in b["feet"])
+
+    points = []
+    for p in raw["support_points"]:
+        if "site" in p:
+            site = _id(model, "site", p["site"], where)
+            body, pos = int(model.site_bodyid[site]), model.site_pos[site].copy()
+        elif "body" in p and "pos" in p:
+            body, pos = _id(model, "body", p["body"], where), np.asarray(p["pos"], float)
+        else:
+            raise ProfileError(f"profile {where}: support point {p.get('name')!r} needs a site, or a body and pos")
+        contact = tuple(_id(model, "body", n, where) for n in p.get("contact_bodies", []))
+        if not contact:
+            raise ProfileError(f"profile {where}: support point {p.get('name')!r} needs contact_bodies")
+        points.append(SupportPoint(str(p.get("name", f"point{len(points)}")), body, pos, contact))
+    if len(points) < 3:
+        raise ProfileError(f"profile {where}: needs at least 3 support points, got {len(points)}")
+
+    planned = raw["planned_joints"]
+    if not isinstance(planned, dict) or not planned:
+        raise ProfileError(f"profile {where}: planned_joints must map joint names to sampling spreads")
+    jids = [_id(model, "joint", n, where) for n in planned]
+    for n, s in planned.items():
+        if not isinstance(s, (int, float)) or s <= 0:
+            raise ProfileError(f"profile {where}: planned_joints.{n} spread must be a positive number, got {s!r}")
+    qadr = np.array([model.jnt_qposadr[j] for j in jids])
+    rng = np.array([model.jnt_range[j] if model.jnt_limited[j] else (-np.pi, np.pi) for j in jids], float)
+
+    posture = raw["posture"] or {}
+    q_ref = model.qpos0.copy()
+    key = posture.get("keyframe")
+    if key is not None:
+        if not (0 <= int(key) < model.nkey):
+            raise ProfileError(f"profile {where}: posture.keyframe {key} not in the model (nkey={model.nkey})")
+        q_ref = model.key_qpos[int(key)].copy()
+    for n, v in (posture.get("qpos") or {}).items():
+        q_ref[model.jnt_qposadr[_id(model, "joint", n, where)]] = float(v)
+
+    roots = root_joints(model)
+    scalar = [j for j in range(model.njnt) if model.jnt_type[j] in (2, 3) and j not in set(roots.tolist())]
+    imitation = np.array([model.jnt_qposadr[j] for j in scalar], dtype=int)
+    imitation_dof = np.array([model.jnt_dofadr[j] for j in scalar], dtype=int)
+
+    if raw.get("settings") is not None:
+        from hbc.core.config import config_from_dict
+        from hbc.core.errors import ConfigError
+
+        try:
+            config_from_dict(raw["settings"])
+        except ConfigError as e:
+            raise ProfileError(f"profile {where}: settings: {e}") from None
+
+    start = raw["start"] or {}
+    groups = {}
+    for g, sides in (raw["muscles"] or {}).items():
+        if not isinstance(sides, dict) or set(sides) != {"left", "right"}:
+            raise ProfileError(f"profile {where}: muscles.{g} needs left and right lists")
+        groups[g] = {s: np.array([_id(model, "actuator", n, where) for n in names]) for s, names in sides.items()}
+    emg = tuple(raw["emg_muscles"])
+    for g in emg:
+        if g not in groups:
+            raise ProfileError(f"profile {where}: emg muscle group {g!r} is not under muscles")
+    hip = {s: _id(model, "joint", raw["hip_flexion"][s], where) for s in ("left", "right")}
+
+    regions = raw["regions"]
+    for r in regions:
+        if r not in REGIONS:
+            raise ProfileError(f"profile {where}: unknown body region {r!r} (known: {', '.join(REGIONS)})")
+    names = [model.body(i).name for i in range(model.nbody)]
+    body_region = ["world"] + ["other"] * (model.nbody - 1)
+    for region, patterns in regions.items():
+        for pat in patterns:
+            hits = [i for i in range(1, model.nbody) if fnmatch.fnmatchcase(names[i], pat)]
+            if not hits:
+                raise ProfileError(f"profile {where}: regions.{region} pattern {pat!r} matches no body of the model")
+            for i in hits:
+                if body_region[i] == "other":
+                    body_region[i] = region
+
+    return Profile(
+        name=str(raw["name"]), raw=raw, forward=np.asarray(raw.get("forward", [1, 0, 0]), float),
+        head=head, pelvis=pelvis, feet=feet, support_points=tuple(points),
+        planned_joints=tuple(planned), planned_qpos=qadr, planned_range=rng,
+        planned_sigma=np.array([float(s) for s in planned.values()]), q_ref=q_ref,
+        imitation_qpos=imitation, imitation_dof=imitation_dof,
+        perturbation_std=float(start.get("perturbation_std", 0.0)),
+        ground_clearance=float(start.get("ground_clearance", 0.0)),
+        muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=tuple(body_region),
+    )
