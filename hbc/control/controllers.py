@@ -24,7 +24,6 @@ from hbc.control.mppi import MPPI
 from hbc.control.rollout_model import rollout_model
 from hbc.control.rollouts import Rollouts
 from hbc.model.mujoco_tools import muscle_actuators
-from hbc.model.posture import pelvis_forward_local
 
 
 class Passive(Controller):
@@ -91,9 +90,8 @@ class HBC(MuscleLengthTracking):
         self.exo = ExoPolicy(model, profile, exo) if exo else None
         p = config.planner
         rm = self.rollout_model = rollout_model(model, profile, p.rollout_timestep, p.rollout_arms, exo, *setup.source)
-        cost = (BalanceCost(rm.profile, config.cost, setup.cost.standing_height,
-                             pelvis_forward_local(rm.model, rm.profile), setup.cost.stance_width)
-                if rm.reduced else setup.cost)
+        cost = (BalanceCost.for_model(rm.model, rm.profile, config.cost, setup.cost.standing_height,
+                                      setup.cost.stance_width) if rm.reduced else setup.cost)
         rollout_exo = ExoPolicy(rm.model, rm.profile, exo) if exo and rm.reduced else self.exo
         self.rollouts = Rollouts(rm.model, rm.profile, config, cost, rollout_exo, rm.believed(setup.believed))
         self.nz = profile.nz  # z = planned joint targets, then the pelvis-tilt target with an exoskeleton

@@ -15,7 +15,7 @@ import numpy as np
 
 from hbc.core.config import CostWeights
 from hbc.core.errors import ConfigError
-from hbc.model.posture import pelvis_forward
+from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local
 from hbc.model.profile import Profile
 from hbc.model.support import norm as _norm
 from hbc.model.support import stance_widths, support_point_positions
@@ -28,7 +28,7 @@ TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "hea
 class BalanceState:
     """What the cost reads, for n simulations."""
 
-    head: np.ndarray  # (n, 3)
+    head: np.ndarray  # (n, 3) the head's position; the pelvis's in a profile without a head
     pelvis: np.ndarray  # (n, 3)
     support_points: np.ndarray  # (n, m, 3) heel and toe points
     com: np.ndarray  # (n, 3)
@@ -42,7 +42,7 @@ class BalanceState:
 def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity, qvel=None,
                       support_start=None) -> BalanceState:
     return BalanceState(
-        head=xpos[:, profile.head], pelvis=xpos[:, profile.pelvis],
+        head=xpos[:, profile.top], pelvis=xpos[:, profile.pelvis],
         support_points=support_point_positions(profile, xpos, xmat),
         com=subtree_com[:, 0], com_velocity=com_velocity, qpos=qpos,
         pelvis_rotation=xmat[:, profile.pelvis], qvel=qvel, support_start=support_start,
@@ -59,10 +59,13 @@ def at_capture_point(s: BalanceState, g: float) -> BalanceState:
 
 class BalanceCost:
     def __init__(self, profile: Profile, weights: CostWeights, standing_height: float,
-                 pelvis_forward: np.ndarray | None = None, stance_width: float | None = None):
+                 pelvis_forward: np.ndarray | None = None, stance_width: float | None = None,
+                 pelvis_up: np.ndarray | None = None):
         """pelvis_forward: the pelvis-fixed direction that faces the profile's `forward` in the
         natural posture (hbc.model.posture.pelvis_forward_local); the heading term needs it.
-        stance_width: the natural posture's (hbc.model.build.natural_stance); the stance term needs it."""
+        stance_width: the natural posture's (hbc.model.build.natural_stance); the stance term needs it.
+        pelvis_up: the pelvis-fixed direction that points up in the natural posture
+        (hbc.model.posture.pelvis_up_local); the rotation term of a profile without a head needs it."""
         self.profile = profile
         self.weights = weights
         self.standing_height = standing_height  # head-to-feet height of the natural posture
@@ -72,6 +75,9 @@ class BalanceCost:
         if weights.heading and pelvis_forward is None:
             raise ValueError("the heading term needs the pelvis's forward direction")  # a caller's slip
         self.pelvis_forward = pelvis_forward
+        if profile.head is None and weights.rotation and pelvis_up is None:
+            raise ValueError("a profile without a head needs the pelvis's up direction")  # a caller's slip
+        self.pelvis_up = pelvis_up if profile.head is None else None
         if weights.stance and stance_width is None:
             raise ConfigError(f"bad config value cost.stance={weights.stance!r}: the stance term needs the natural "
                               "stance width, and the profile's support points do not say which foot they are on "
@@ -79,6 +85,13 @@ class BalanceCost:
         self.stance_width = stance_width
         facing = np.asarray(profile.forward, float)[:2]
         self.facing = facing / np.linalg.norm(facing)
+
+    @classmethod
+    def for_model(cls, model, profile: Profile, weights: CostWeights, standing_height: float,
+                  stance_width: float | None) -> "BalanceCost":
+        """The cost with the pelvis's natural-posture directions read from the model."""
+        return cls(profile, weights, standing_height, pelvis_forward_local(model, profile), stance_width,
+                   pelvis_up_local(model, profile) if profile.head is None else None)
 
     def heading(self, s: BalanceState) -> np.ndarray:
         """|yaw| (rad) of the pelvis's forward direction from the profile's `forward`."""
@@ -91,10 +104,12 @@ class BalanceCost:
         feet = s.support_points
         if "height" in names:
             out["height"] = np.abs((s.head[:, 2] - feet[..., 2].mean(axis=-1)) - self.standing_height)
-        if "rotation" in names:
+        if "rotation" in names and self.pelvis_up is None:
             t = s.head - s.pelvis
             t = t / np.maximum(_norm(t)[:, None], 1e-12)
             out["rotation"] = 1.0 - t[:, 2]
+        elif "rotation" in names and s.pelvis_rotation is not None:
+            out["rotation"] = 1.0 - (np.reshape(s.pelvis_rotation, (-1, 3, 3)) @ self.pelvis_up)[:, 2]
         if "com_position" in names:
             out["com_position"] = _norm(s.com[:, :2] - feet[..., :2].mean(axis=-2))
         if "com_velocity" in names:

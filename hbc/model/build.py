@@ -206,5 +206,5 @@ def natural_stance(model: mujoco.MjModel, profile: Profile) -> tuple[float, floa
     place_on_ground(model, placed, profile)
     ref = posed(model, placed.qpos)
     points = support_point_positions(profile, ref.xpos[None], ref.xmat[None])
-    height = float(ref.xpos[profile.head, 2] - points[0, :, 2].mean())
+    height = float(ref.xpos[profile.top, 2] - points[0, :, 2].mean())
     return height, (float(stance_widths(profile, points)[0]) if profile.feet_points is not None else None)

@@ -61,6 +61,11 @@ def pelvis_forward_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
     return ref.xmat[profile.pelvis].reshape(3, 3).T @ (forward / np.linalg.norm(forward))
 
 
+def pelvis_up_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
+    """The pelvis-fixed direction that points straight up in the natural posture."""
+    return posed(model, profile.q_ref).xmat[profile.pelvis].reshape(3, 3)[2].copy()
+
+
 def pelvis_forward(pelvis_xmat: np.ndarray, forward_local: np.ndarray) -> np.ndarray:
     """(n, 3) world directions of the pelvis-fixed `forward_local` (pelvis_forward_local) from
     (n, 9) or (9,) pelvis orientation matrices."""

@@ -71,7 +71,7 @@ class Profile:
     name: str
     raw: dict[str, Any]
     forward: np.ndarray
-    head: int
+    head: int | None  # None: a profile without a head (legs and pelvis); C_R then tilts the pelvis
     pelvis: int
     feet: tuple[int, ...]
     support_points: tuple[SupportPoint, ...]
@@ -92,6 +92,11 @@ class Profile:
     @property
     def nz(self) -> int:
         return len(self.planned_joints)
+
+    @property
+    def top(self) -> int:
+        """The body whose height C_H scores: the head, or the pelvis in a profile without one."""
+        return self.pelvis if self.head is None else self.head
 
     @functools.cached_property
     def support_bodies(self) -> np.ndarray:
@@ -134,15 +139,15 @@ def root_joints(model: mujoco.MjModel) -> np.ndarray:
 def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
     where = raw.get("name", "?")
     b = raw["bodies"]
-    for key in ("head", "pelvis", "feet"):
+    for key in ("pelvis", "feet"):
         if key not in b:
             raise ProfileError(f"profile {where}: bodies.{key} missing")
-    head = _id(model, "body", b["head"], where)
+    head = _id(model, "body", b["head"], where) if b.get("head") is not None else None
     pelvis = _id(model, "body", b["pelvis"], where)
     if head == pelvis:  # C_R would be the constant 300 · (1 − 0)
         raise ProfileError(f"profile {where}: bodies.head and bodies.pelvis are the same body {b['head']!r}; "
                            "the rotation cost needs the head-minus-pelvis direction (a model without a head: "
-                           "point head at the top of the trunk)")
+                           "leave bodies.head out, and the rotation cost tilts the pelvis's own up axis)")
     feet = tuple(_id(model, "body", n, where) for n in b["feet"])
 
     points = []

@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 
 from hbc.control.interface import Controller
+from hbc.core.errors import HbcError
 from hbc.model.mujoco_tools import object_id
 from hbc.model.profile import Profile
 from hbc.model.start import seeded_start
@@ -56,8 +57,10 @@ class Progress:
 
 
 def push_body(model: mujoco.MjModel, profile: Profile, name: str) -> int:
-    if name in ("pelvis", "head"):
+    if name == "pelvis" or (name == "head" and profile.head is not None):
         return getattr(profile, name)
+    if name == "head":
+        raise HbcError(f"push body 'head': profile {profile.name} has no head (push another body by its name)")
     return object_id(model, "body", name, f"push body {name!r}")
 
 

@@ -15,7 +15,7 @@ from hbc.core.config import HbcConfig, effective_config
 from hbc.core.errors import ConfigError
 from hbc.model.build import Condition, build, load_model, natural_stance, profile_source
 from hbc.model.muscle import MuscleParams
-from hbc.model.posture import PostureKinematics, pelvis_forward_local
+from hbc.model.posture import PostureKinematics
 from hbc.model.profile import Profile
 
 
@@ -43,7 +43,7 @@ class TrialSetup:
     @functools.cached_property
     def cost(self) -> BalanceCost:
         height, width = natural_stance(self.model, self.profile)
-        return BalanceCost(self.profile, self.config.cost, height, pelvis_forward_local(self.model, self.profile), width)
+        return BalanceCost.for_model(self.model, self.profile, self.config.cost, height, width)
 
     def with_condition(self, condition: Condition) -> "TrialSetup":
         """The same built model under another condition that changes nothing in the model
