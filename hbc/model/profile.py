@@ -16,7 +16,8 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from hbc.core.errors import ProfileError
+from hbc.core.config import config_from_dict, read_yaml
+from hbc.core.errors import ConfigError, ProfileError
 from hbc.model.mujoco_tools import object_id
 
 REGIONS = ("head", "trunk", "pelvis", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
@@ -41,9 +42,6 @@ def load_profile_file(name_or_path: str | Path) -> dict[str, Any]:
             raise ProfileError(f"unknown model or profile {text!r} (known: {', '.join(builtin_profiles())}, or a .yaml path)")
         if not source.is_file():
             raise ProfileError(f"{where}: file not found")
-    from hbc.core.config import read_yaml
-    from hbc.core.errors import ConfigError
-
     try:
         raw = read_yaml(source, "profile")
     except ConfigError as e:
@@ -137,7 +135,32 @@ def root_joints(model: mujoco.MjModel) -> np.ndarray:
 
 
 def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
+    """The profile's names as the model's ids, one section after another; the first name the
+    model lacks is an error."""
     where = raw.get("name", "?")
+    head, pelvis, feet = _bodies(raw, model, where)
+    points = _support_points(raw, model, where)
+    planned, qadr, limits = _planned_joints(raw, model, where)
+    q_ref = _posture(raw, model, where)
+    imitation, imitation_dof = _imitated_joints(model)
+    _check_settings(raw, where)
+    start = raw["start"] or {}
+    groups, emg = _muscles(raw, model, where)
+    hip = {s: _id(model, "joint", raw["hip_flexion"][s], where) for s in ("left", "right")}
+    regions = _body_regions(raw, model, where)
+    return Profile(
+        name=str(raw["name"]), raw=raw, forward=np.asarray(raw.get("forward", [1, 0, 0]), float),
+        head=head, pelvis=pelvis, feet=feet, support_points=points,
+        planned_joints=tuple(planned), planned_qpos=qadr, planned_range=limits,
+        planned_sigma=np.array([float(s) for s in planned.values()]), q_ref=q_ref,
+        imitation_qpos=imitation, imitation_dof=imitation_dof,
+        perturbation_std=float(start.get("perturbation_std", 0.0)),
+        ground_clearance=float(start.get("ground_clearance", 0.0)),
+        muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=regions,
+    )
+
+
+def _bodies(raw: dict, model, where: str) -> tuple[int | None, int, tuple[int, ...]]:
     b = raw["bodies"]
     for key in ("pelvis", "feet"):
         if key not in b:
@@ -148,8 +171,10 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         raise ProfileError(f"profile {where}: bodies.head and bodies.pelvis are the same body {b['head']!r}; "
                            "the rotation cost needs the head-minus-pelvis direction (a model without a head: "
                            "leave bodies.head out, and the rotation cost tilts the pelvis's own up axis)")
-    feet = tuple(_id(model, "body", n, where) for n in b["feet"])
+    return head, pelvis, tuple(_id(model, "body", n, where) for n in b["feet"])
 
+
+def _support_points(raw: dict, model, where: str) -> tuple[SupportPoint, ...]:
     points = []
     for p in raw["support_points"]:
         if "site" in p:
@@ -165,7 +190,11 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         points.append(SupportPoint(str(p.get("name", f"point{len(points)}")), body, pos, contact))
     if len(points) < 3:
         raise ProfileError(f"profile {where}: needs at least 3 support points, got {len(points)}")
+    return tuple(points)
 
+
+def _planned_joints(raw: dict, model, where: str) -> tuple[dict, np.ndarray, np.ndarray]:
+    """The planned joints' spreads, qpos addresses and ranges (a joint without limits: ±π)."""
     planned = raw["planned_joints"]
     if not isinstance(planned, dict) or not planned:
         raise ProfileError(f"profile {where}: planned_joints must map joint names to sampling spreads")
@@ -174,8 +203,12 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         if not isinstance(s, (int, float)) or s <= 0:
             raise ProfileError(f"profile {where}: planned_joints.{n} spread must be a positive number, got {s!r}")
     qadr = np.array([model.jnt_qposadr[j] for j in jids])
-    rng = np.array([model.jnt_range[j] if model.jnt_limited[j] else (-np.pi, np.pi) for j in jids], float)
+    limits = np.array([model.jnt_range[j] if model.jnt_limited[j] else (-np.pi, np.pi) for j in jids], float)
+    return planned, qadr, limits
 
+
+def _posture(raw: dict, model, where: str) -> np.ndarray:
+    """The natural standing posture q_ref: the keyframe (or qpos0) with the profile's overrides."""
     posture = raw["posture"] or {}
     q_ref = model.qpos0.copy()
     key = posture.get("keyframe")
@@ -185,22 +218,26 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         q_ref = model.key_qpos[int(key)].copy()
     for n, v in (posture.get("qpos") or {}).items():
         q_ref[model.jnt_qposadr[_id(model, "joint", n, where)]] = float(v)
+    return q_ref
 
-    roots = root_joints(model)
-    scalar = [j for j in range(model.njnt) if model.jnt_type[j] in (2, 3) and j not in set(roots.tolist())]
-    imitation = np.array([model.jnt_qposadr[j] for j in scalar], dtype=int)
-    imitation_dof = np.array([model.jnt_dofadr[j] for j in scalar], dtype=int)
 
+def _imitated_joints(model) -> tuple[np.ndarray, np.ndarray]:
+    """C_I's joints: every hinge and slide but the root's, as qpos and dof addresses."""
+    roots = set(root_joints(model).tolist())
+    scalar = [j for j in range(model.njnt) if model.jnt_type[j] in (2, 3) and j not in roots]
+    return (np.array([model.jnt_qposadr[j] for j in scalar], dtype=int),
+            np.array([model.jnt_dofadr[j] for j in scalar], dtype=int))
+
+
+def _check_settings(raw: dict, where: str) -> None:
     if raw.get("settings") is not None:
-        from hbc.core.config import config_from_dict
-        from hbc.core.errors import ConfigError
-
         try:
             config_from_dict(raw["settings"])
         except ConfigError as e:
             raise ProfileError(f"profile {where}: settings: {e}") from None
 
-    start = raw["start"] or {}
+
+def _muscles(raw: dict, model, where: str) -> tuple[dict, tuple[str, ...]]:
     groups = {}
     for g, sides in (raw["muscles"] or {}).items():
         if not isinstance(sides, dict) or set(sides) != {"left", "right"}:
@@ -210,8 +247,11 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
     for g in emg:
         if g not in groups:
             raise ProfileError(f"profile {where}: emg muscle group {g!r} is not under muscles")
-    hip = {s: _id(model, "joint", raw["hip_flexion"][s], where) for s in ("left", "right")}
+    return groups, emg
 
+
+def _body_regions(raw: dict, model, where: str) -> tuple[str, ...]:
+    """Every body's region ("world" for body 0, "other" for a body no pattern matches)."""
     regions = raw["regions"]
     for r in regions:
         if r not in REGIONS:
@@ -226,14 +266,4 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
             for i in hits:
                 if body_region[i] == "other":
                     body_region[i] = region
-
-    return Profile(
-        name=str(raw["name"]), raw=raw, forward=np.asarray(raw.get("forward", [1, 0, 0]), float),
-        head=head, pelvis=pelvis, feet=feet, support_points=tuple(points),
-        planned_joints=tuple(planned), planned_qpos=qadr, planned_range=rng,
-        planned_sigma=np.array([float(s) for s in planned.values()]), q_ref=q_ref,
-        imitation_qpos=imitation, imitation_dof=imitation_dof,
-        perturbation_std=float(start.get("perturbation_std", 0.0)),
-        ground_clearance=float(start.get("ground_clearance", 0.0)),
-        muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=tuple(body_region),
-    )
+    return tuple(body_region)
