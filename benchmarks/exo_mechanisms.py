@@ -47,13 +47,13 @@ def one(model, model_path, name, exo, push, seed, duration, overrides):
     import numpy as np
 
     from hbc.core.config import apply_overrides
-    from hbc.study.design import condition_from_spec
+    from hbc.model.condition import Condition
     from hbc.study.runner import run_seed
     from hbc.trial.setup import prepare
     from hbc.trial.summary import summarise
 
     spec = {"push": push, **({"exo": exo} if exo is not None else {})}
-    setup = prepare(model, condition_from_spec(name, spec), apply_overrides({"planner": {"threads": 1}}, overrides),
+    setup = prepare(model, Condition.from_spec(name, spec), apply_overrides({"planner": {"threads": 1}}, overrides),
                     model_path)
     cpu = time.process_time()
     result = run_seed(setup, seed, duration)

@@ -20,11 +20,11 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     import time
 
     from hbc.core.config import apply_overrides
-    from hbc.study.design import condition_from_spec
+    from hbc.model.condition import Condition
     from hbc.study.runner import run_seeds
     from hbc.trial.setup import prepare
 
-    setup = prepare(model, condition_from_spec("condition", json.loads(condition)) if condition else None,
+    setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
                     apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
     cpu = time.process_time()
     frames_out = None

@@ -121,7 +121,7 @@ def _query(args) -> None:
 
 
 def _simulate(args, values) -> dict:
-    from hbc.model.build import condition_by_name
+    from hbc.model.condition import condition_by_name
     from hbc.records.tables import frames_path, writable
     from hbc.study import registry
     from hbc.study.runner import check_duration, check_seed, run_seeds

@@ -6,7 +6,8 @@ import mujoco
 import numpy as np
 import pyarrow.parquet as pq
 
-from hbc.model.build import Condition, build
+from hbc.model.build import build
+from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton, actuator_name
 from hbc.model.push import Push
 from hbc.trial.frames import ground_contacts

@@ -72,7 +72,7 @@ PAPER_COST = {"heading": 0, "stance": 0}
 def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
     import pyarrow.parquet as pq
 
-    from hbc.model.build import Condition
+    from hbc.model.condition import Condition
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}, "cost": PAPER_COST}
     share = {}
@@ -90,7 +90,7 @@ def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
 def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscle(tmp_path):
     import pyarrow.parquet as pq
 
-    from hbc.model.build import Condition
+    from hbc.model.condition import Condition
 
     fast = {"planner": {"particles": 2, "top_k": 1, "horizon": 0.02, "execution": 0.02}, "cost": PAPER_COST}
     rows = {}

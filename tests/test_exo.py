@@ -6,7 +6,8 @@ import pytest
 
 from hbc.control.device_policy import ExoPolicy
 from hbc.core.errors import ConfigError
-from hbc.model.build import Condition, build
+from hbc.model.build import build
+from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton, actuator_name
 
 EXO = Exoskeleton(torque_limit=40.0, kp_e=50.0, kd_e=5.0, kp_t=200.0, kd_t=20.0, w=0.25)

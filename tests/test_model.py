@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from hbc.core.errors import HbcError
-from hbc.model.build import Condition, build, condition_by_name, load_model
+from hbc.model.build import build, load_model
+from hbc.model.condition import Condition, condition_by_name
 
 
 def test_healthy_model_is_the_model_as_it_loads():

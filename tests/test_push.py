@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from hbc.core.errors import ConfigError, HbcError
-from hbc.model.build import Condition
+from hbc.model.condition import Condition
 from hbc.model.push import Push
 from hbc.study.runner import run_seed
 from hbc.trial.setup import prepare

@@ -214,10 +214,10 @@ BAD_PUSHES = [
 
 @pytest.mark.parametrize("push, message", BAD_PUSHES, ids=[m[:20] for _, m in BAD_PUSHES])
 def test_a_push_that_is_not_a_finite_number_in_range_is_refused(push, message):
-    from hbc.study.design import condition_from_spec
+    from hbc.model.condition import Condition
 
     with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("(", r"\(")):
-        condition_from_spec("pushed", {"push": push})
+        Condition.from_spec("pushed", {"push": push})
 
 
 def _study(**changes):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from hbc.control.rollout_model import rollout_model
-from hbc.model.build import Condition
+from hbc.model.condition import Condition
 from hbc.model.muscle import MuscleParams
 from hbc.model.start import seeded_start
 from hbc.study.runner import run_seed

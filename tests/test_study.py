@@ -3,7 +3,8 @@ import pytest
 
 from hbc.analysis import statistics
 from hbc.core.errors import ConfigError
-from hbc.study.design import condition_from_spec, shard_count, shard_indices, shard_plan, trial_seed
+from hbc.model.condition import Condition
+from hbc.study.design import shard_count, shard_indices, shard_plan, trial_seed
 
 
 def test_seed_depends_on_condition_and_index_not_on_shards():
@@ -31,10 +32,10 @@ def test_adding_trials_keeps_full_shards():
 
 
 def test_condition_spec():
-    c = condition_from_spec("injured", {"muscle_force_scale": {"rectus_femoris.left": 0.3}})
+    c = Condition.from_spec("injured", {"muscle_force_scale": {"rectus_femoris.left": 0.3}})
     assert c.name == "injured" and c.muscle_force_scale == {"rectus_femoris.left": 0.3}
     with pytest.raises(ConfigError, match="muscle_force_scale"):
-        condition_from_spec("x", {"muscle_force_scale": [1]})
+        Condition.from_spec("x", {"muscle_force_scale": [1]})
 
 
 def test_body_frame_of_a_model_facing_minus_y():

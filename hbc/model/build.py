@@ -3,40 +3,18 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from hbc.core.errors import HbcError
+from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton, add_actuators
-from hbc.model.mujoco_tools import object_id, posed
+from hbc.model.mujoco_tools import posed
 from hbc.model.profile import Profile, load_profile_file, resolve, root_joints
-from hbc.model.push import Push
 from hbc.model.stance import balanced, ground_gap
 from hbc.model.support import stance_widths, support_point_positions
-
-
-@dataclass(frozen=True)
-class Condition:
-    """A named change to the model. Anything changed is listed here and recorded."""
-
-    name: str = "healthy"
-    # muscle actuator name (or "group.side" of the profile, e.g. rectus_femoris.left) -> factor
-    muscle_force_scale: dict[str, float] = field(default_factory=dict)
-    push: Push | None = None
-    exo: Exoskeleton | None = None  # hip exoskeleton added to the model
-
-
-INJURY = {"rectus_femoris.left": 0.3}  # the left rectus femoris's force capacity scaled (docs/data.md)
-BUILTIN_CONDITIONS = {"healthy": Condition("healthy"), "injured": Condition("injured", INJURY)}
-
-
-def condition_by_name(name: str) -> Condition:
-    if name not in BUILTIN_CONDITIONS:
-        raise HbcError(f"unknown condition {name!r} (known: {', '.join(BUILTIN_CONDITIONS)})")
-    return BUILTIN_CONDITIONS[name]
 
 
 def model_xml_path(raw_profile: dict, path: str | os.PathLike | None) -> Path:
@@ -135,16 +113,7 @@ def load_model(profile: str = "myofullbody", path=None, *, exo: Exoskeleton | No
 def apply_condition(model: mujoco.MjModel, profile: Profile, condition: Condition) -> dict[str, float]:
     """Scale muscle force capacity in place; return actuator name -> factor applied."""
     applied = {}
-    for key, factor in condition.muscle_force_scale.items():
-        if not (isinstance(factor, (int, float)) and factor >= 0):
-            raise HbcError(f"condition {condition.name}: factor for {key} must be a number >= 0, got {factor!r}")
-        if "." in key:
-            group, side = key.split(".", 1)
-            if group not in profile.muscle_groups or side not in ("left", "right"):
-                raise HbcError(f"condition {condition.name}: profile {profile.name} has no muscle group {key!r}")
-            ids = profile.muscle_groups[group][side]
-        else:
-            ids = [object_id(model, "muscle", key, f"condition {condition.name}")]
+    for ids, factor in condition.scaled_actuators(model, profile):
         for i in ids:
             for prm in (model.actuator_gainprm, model.actuator_biasprm):
                 # force < 0 means "derive from scale / acc0": scale that instead

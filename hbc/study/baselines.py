@@ -4,7 +4,7 @@ posture, no planner), SAC and DynSyn. Duration = time until a fall starts, or th
 
 from __future__ import annotations
 
-from hbc.model.build import Condition
+from hbc.model.condition import Condition
 from hbc.study import registry
 from hbc.study.runner import run_seeds
 from hbc.trial.setup import prepare

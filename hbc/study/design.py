@@ -17,7 +17,7 @@ import mujoco
 from hbc.core.config import HbcConfig, effective_config
 from hbc.core.errors import ConfigError
 from hbc.core.limits import check_disk, check_range, frames_megabytes
-from hbc.model.build import Condition
+from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton
 from hbc.model.push import Push
 from hbc.study.registry import check_name
@@ -43,31 +43,14 @@ def condition_duration(study: dict, name: str) -> float:
     return float(study["conditions"][name].get("duration", study["duration"]))
 
 
-def condition_from_spec(name: str, spec: dict | None) -> Condition:
-    """A condition of the study config: muscle_force_scale {muscle or group.side: factor},
-    push {times, force, duration, body} and exo {torque_limit, gains, ...}."""
-    spec = spec or {}
-    scale = spec.get("muscle_force_scale") or {}
-    if not isinstance(scale, dict):
-        raise ConfigError(f"bad config value conditions.{name}.muscle_force_scale: expected a mapping")
-    for key, factor in scale.items():
-        if isinstance(factor, bool) or not isinstance(factor, (int, float)) or not (math.isfinite(factor) and factor >= 0):
-            raise ConfigError(f"bad config value conditions.{name}.muscle_force_scale.{key}={factor!r}: "
-                              "must be a finite number >= 0")
-    push = Push.from_spec(f"conditions.{name}.push", spec["push"]) if spec.get("push") else None
-    exo = Exoskeleton.from_spec(f"conditions.{name}.exo", spec["exo"]) if spec.get("exo") is not None else None
-    return Condition(name, {str(k): v for k, v in scale.items()}, push, exo)
-
-
 def run_shard(model_name: str, condition_name: str, changes: dict, seeds: list[int], duration: float,
               values: dict | None, trials_out, frames_out, model_path=None, profile_path=None,
               tuned_gains: dict | None = None, log=sys.stderr, metadata: dict | None = None) -> list[dict]:
     """A shard's trials of one condition, written as its trials and frames files (with
     `metadata`, its key). changes: the condition's spec in the study config; an `optimised`
     exoskeleton takes tuned_gains."""
-    if changes.get("exo") == "optimised":
-        changes = {**changes, "exo": tuned_gains}
-    setup = prepare(model_name, condition_from_spec(condition_name, changes), values, model_path, profile_path)
+    setup = prepare(model_name, Condition.from_spec(condition_name, changes, tuned_gains), values, model_path,
+                    profile_path)
     return run_seeds(setup, seeds, duration, trials_out=trials_out, frames_out=frames_out, log=log, progress=log,
                      metadata=metadata)
 
@@ -162,17 +145,8 @@ def _check_conditions(study: dict, raw: dict) -> tuple[set, set]:
     for name, spec in study["conditions"].items():
         check_step_multiples(effective_config(raw.get("settings"), merged(study.get("settings"), spec.get("settings"))),
                              timestep)
-        if spec.get("exo") == "optimised":
-            if not exo:
-                raise ConfigError(f"conditions.{name}.exo is 'optimised' but the config has no exoskeleton section")
-            spec = {**spec, "exo": exo.get("device", {})}
-        condition = condition_from_spec(name, spec)
-        for key in condition.muscle_force_scale:
-            group, dot, side = key.partition(".")
-            if dot and (group not in raw["muscles"] or side not in ("left", "right")):
-                raise ConfigError(f"conditions.{name}.muscle_force_scale: the profile has no muscle group {key!r}")
-            if not dot:
-                muscle_names.add((name, key))
+        condition = Condition.from_spec(name, spec, exo.get("device", {}) if exo else None)
+        muscle_names |= {(name, key) for key in condition.muscle_names(raw["muscles"])}
         if condition.push:
             duration = condition_duration(study, name)
             late = [t for t in condition.push.times if t >= duration]

@@ -17,6 +17,7 @@ from hbc.analysis.push_curve import curve_levels, with_push_curve
 from hbc.baselines.dynsyn import DynSynSettings
 from hbc.baselines.sac_settings import SacSettings
 from hbc.core.config import HbcConfig, effective_config, merged
+from hbc.model.condition import Condition
 from hbc.records.manifest import DEFAULT_COMMAND, shard_key
 from hbc.records.tables import check_footers
 from hbc.study import job_resources as resources
@@ -60,6 +61,9 @@ class StudyPlan:
         self.model_name = self.profile.get("name", config["model"])
         self.shards = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
         self.conditions = list(config["conditions"])
+        device = (config.get("exoskeleton") or {}).get("device", {}) if config.get("exoskeleton") else None
+        self.parsed_conditions = {name: Condition.from_spec(name, spec, device)
+                                  for name, spec in config["conditions"].items()}
         self.analysis = config["analysis"]
         self.quiet = quiet_conditions(config)  # quiet-standing statistics leave pushed conditions out
         self.reference = reference_condition(config)  # the condition others are drawn against
@@ -71,7 +75,7 @@ class StudyPlan:
                                for i in range(self.baselines.get("trials", 0))]
         # quiet conditions with weakened muscles, compared with the reference in the claims
         self.injured = [c for c in self.quiet
-                        if c != self.reference and config["conditions"][c].get("muscle_force_scale")]
+                        if c != self.reference and self.parsed_conditions[c].muscle_force_scale]
         self.curve_levels = curve_levels(config["push_curve"]) if config.get("push_curve") else []
         self.sql_dir = Path(sql_dir)
         self.render_picks = self._render_picks()
@@ -198,13 +202,13 @@ class StudyPlan:
     def _render_picks(self) -> dict:
         """Which trial each rendered picture shows (a query over the `trials` view, in
         workflow/sql/), its parameters, and the time shown (a column of the trial, or the end)."""
-        conditions = self.config["conditions"]
+        conditions = self.parsed_conditions
         picks = {"fall": {"sql": "render_fall.sql", "params": {"ref": self.reference}, "at": "contact_time"}}
-        changed = [c for c, s in conditions.items() if s.get("muscle_force_scale")]
+        changed = [c for c, condition in conditions.items() if condition.muscle_force_scale]
         if changed:
             picks["injured"] = {"sql": "render_condition.sql", "params": {"c": changed[0]}, "muscles": True,
                                 "at": None}
-        assisted = [c for c, s in conditions.items() if s.get("exo")]
+        assisted = [c for c, condition in conditions.items() if condition.exo]
         if assisted:
             picks["exo"] = {"sql": "render_condition.sql", "params": {"c": assisted[0]}, "at": None}
         for pick in picks.values():

@@ -13,7 +13,8 @@ import mujoco
 from hbc.control.cost import BalanceCost
 from hbc.core.config import HbcConfig, effective_config
 from hbc.core.errors import ConfigError
-from hbc.model.build import Condition, build, load_model, natural_stance, profile_source
+from hbc.model.build import build, load_model, natural_stance, profile_source
+from hbc.model.condition import Condition
 from hbc.model.muscle import MuscleParams
 from hbc.model.posture import PostureKinematics
 from hbc.model.profile import Profile

@@ -7,7 +7,8 @@ import json
 
 import numpy as np
 
-from hbc.model.build import Condition, contact_record
+from hbc.model.build import contact_record
+from hbc.model.condition import Condition
 from hbc.records import tables
 from hbc.trial.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from hbc.core.config import merged
 from hbc.core.errors import ConfigError
-from hbc.model.build import Condition
+from hbc.model.condition import Condition
 from hbc.model.device import GAINS, Exoskeleton
 from hbc.model.push import Push
 from hbc.records.tables import atomic_writes

@@ -49,11 +49,11 @@ properties:
         duration:
           type: number
           description: simulated seconds of this condition's trials (default the study's duration)
+        # the types only: a condition's values are checked where it is defined (hbc/model/condition.py)
         muscle_force_scale:
           type: object
           additionalProperties:
             type: number
-            minimum: 0
         push:
           type: object
           description: seeded horizontal pushes (hbc/model/push.py)
@@ -62,10 +62,9 @@ properties:
           properties:
             times:
               type: array
-              minItems: 1
-              items: {type: number, minimum: 0}
-            force: {type: number, minimum: 0}
-            duration: {type: number, exclusiveMinimum: 0}
+              items: {type: number}
+            force: {type: number}
+            duration: {type: number}
             body: {type: string}
             direction:
               description: random (seeded, world frame), or relative to where the body faces
