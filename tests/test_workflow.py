@@ -165,11 +165,11 @@ def _edit_hbc(workdir, module, edit):
 
 @pytest.mark.parametrize("module, edit, reruns", [
     # a change in what a trial does reruns every shard and everything after them
-    ("impacts.py", lambda s: s.replace("self.nonfoot[0] = False", "self.nonfoot[0] = bool(0)"), "shards"),
+    ("trial/impacts.py", lambda s: s.replace("self.nonfoot[0] = False", "self.nonfoot[0] = bool(0)"), "shards"),
     # a change to the figures reruns the figure rules only
-    ("figures.py", lambda s: s.replace("dpi=150", "dpi=151"), "figures"),
+    ("analysis/figures.py", lambda s: s.replace("dpi=150", "dpi=151"), "figures"),
     # a comment or docstring reruns nothing
-    ("trial.py", lambda s: s.replace('"""One seeded trial', '"""A seeded trial') + "\n# note\n", "nothing"),
+    ("trial/loop.py", lambda s: s.replace('"""One seeded trial', '"""A seeded trial') + "\n# note\n", "nothing"),
 ])
 def test_a_change_to_hbc_reruns_the_stages_it_feeds(study, module, edit, reruns):
     hbc_copy = study / "hbc"

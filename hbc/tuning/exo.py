@@ -29,7 +29,7 @@ from hbc.records.tables import atomic_writes
 from hbc.study.runner import run_seed
 from hbc.trial.setup import TrialSetup, prepare
 from hbc.trial.summary import fall_measures
-from hbc.tuning import bo
+from hbc.tuning import bayesian
 
 
 @functools.lru_cache(maxsize=2)
@@ -92,7 +92,7 @@ def tune(model_name: str, model_path, device: Exoskeleton, bounds: dict, push: P
             scores = np.array([r[objective] for r in pool.map(trial_scores, *zip(*jobs))]).reshape(len(exos), len(seeds))
             return [candidate_objective(row, objective) for row in scores]
 
-        return bo.optimise(evaluate, bounds, iterations, initial, history, seed=seed, log=log,
+        return bayesian.optimise(evaluate, bounds, iterations, initial, history, seed=seed, log=log,
                            given=[reference] if reference else [], batch=batch)
 
 
@@ -109,7 +109,7 @@ def tune_study(model_name: str, model_path, tuning_json: str, settings_json: str
                 t["duration"], json.loads(settings_json), t["iterations"], t["initial"], running, seed=t["seed"],
                 workers=workers, log=log, reference=t.get("reference"), batch=t.get("batch", 1),
                 objective=t.get("objective", "cost"))
-    gains = {**t["device"], **bo.best(rows, list(t["bounds"]))}
+    gains = {**t["device"], **bayesian.best(rows, list(t["bounds"]))}
     atomic_writes([(best_out, lambda tmp: Path(tmp).write_text(json.dumps(gains, indent=2, sort_keys=True))),
                    (history_out, lambda tmp: shutil.copyfile(running, tmp))])
     return rows
