@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
+from hbc.analysis.push_curve import curve
 from hbc.records.tables import atomic_write  # noqa: E402
 
 CONDITION_COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
@@ -238,8 +239,6 @@ def push_curves(rates: list[dict], fits: list[dict]):
     """One panel per push direction: the share that stood at each level (Wilson 95 % bars)
     against the impulse, per device, with the fitted logistic curve and its 50 % threshold
     (rates: push_curve.level_rates rows; fits: push_curve.fit_curves rows)."""
-    from hbc.analysis.push_curve import curve
-
     directions = sorted({r["direction"] for r in rates})
     fig, axes = plt.subplots(1, len(directions), figsize=(4.2 * len(directions), 3.6), squeeze=False)
     label = {"none": "no device", "optimised": "exoskeleton (tuned)", "fixed": "exoskeleton (given gains)"}

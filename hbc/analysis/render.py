@@ -27,6 +27,7 @@ from PIL import Image, ImageDraw, ImageFont  # noqa: E402
 from hbc.core.errors import HbcError, no_gl_backend  # noqa: E402
 from hbc.model import support  # noqa: E402
 from hbc.model.mujoco_tools import object_id  # noqa: E402
+from hbc.records.database import connect_results  # noqa: E402
 from hbc.records.tables import atomic_write, frames_path, metadata, read_table  # noqa: E402
 
 TRAIL_RGBA = (1.0, 0.45, 0.0, 1.0)
@@ -111,7 +112,6 @@ def load_trial(trial: str, results: str | Path = "results", partial: bool = Fals
         if not rows:
             raise HbcError(f"{path}: no trial in the file")
         return _trial(rows[0], frames.to_pylist(), str(path))
-    from hbc.records.database import connect_results
 
     con = connect_results(results, partial)
     if not con.sql("SELECT 1 FROM trials WHERE trial_id = $id", params={"id": trial}).fetchall():

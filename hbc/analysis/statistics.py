@@ -8,7 +8,7 @@ import numpy as np
 from scipy import stats
 
 from hbc.model import support
-from hbc.records import muscle_means
+from hbc.records import database, muscle_means
 
 # the profile's body regions against the regions of the clinical fall studies (data/reference)
 CLINICAL_REGION = {
@@ -157,7 +157,6 @@ def standing_com(con, com_sql, start_sql, settle: float, conditions: list[str], 
     grouped by trial in time order."""
     import polars as pl
 
-    from hbc.records import database
 
     starts_df = database.run_sql_file(con, start_sql, {"conditions": list(conditions)})
     starts = start_centroids(starts_df)

@@ -33,6 +33,7 @@ from hbc.core.limits import check_range
 from hbc.model.mujoco_tools import joint_widths, muscle_actuators
 from hbc.model.profile import root_joints
 from hbc.model.start import seeded_start
+from hbc.records.tables import atomic_write
 
 SIMILARITY_WINDOW = 100  # frames per window of the cosine similarity (DynSyn's)
 RESTARTS = 20  # k-medoids restarts; the lowest loss is kept
@@ -154,8 +155,6 @@ def muscle_groups(similarity: np.ndarray, n: int, seed: int = 0) -> tuple[list[l
 def build_groups(setup, settings: DynSynSettings, out, log=None) -> dict:
     """The representation of setup's model, written as JSON: groups of muscle positions (in
     the order of the muscle actuators) and their names."""
-    from hbc.records.tables import atomic_write
-
     model = setup.model
     muscles = muscle_actuators(model)
     n = settings.group_count(len(muscles))

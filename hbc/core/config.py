@@ -13,6 +13,7 @@ from typing import Any
 import yaml
 
 from hbc.core.errors import ConfigError
+from hbc.core.limits import check_range, check_threads
 
 
 @dataclass(frozen=True)
@@ -116,8 +117,6 @@ class HbcConfig:
         return hashlib.sha256(json.dumps(values, sort_keys=True).encode()).hexdigest()[:16]
 
     def validate(self) -> "HbcConfig":
-        from hbc.core.limits import check_range, check_threads
-
         p, c = self.planner, self.controller
         bad = "bad config value"
         for key, kind in (("particles", "particles"), ("iterations", "iterations"), ("horizon", "horizon"),

@@ -23,6 +23,7 @@ import numpy as np
 import pyarrow as pa
 
 from hbc.core.errors import HbcError
+from hbc.records.database import run_sql_file
 from hbc.records.tables import file_metadata, read_table, with_metadata
 
 PERIODS = ("standing", "before_fall")
@@ -99,8 +100,6 @@ def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
 def query(con, sql, groups: dict[str, list[str]], period: str, conditions, stood_only: bool):
     """The muscle_means rows of the groups' muscles in one period (workflow/sql/muscle_means.sql)
     for the trials of `conditions`, those that stood only where stood_only."""
-    from hbc.records.database import run_sql_file
-
     return run_sql_file(con, sql, {"period": period, "muscles": sum(groups.values(), []),
                                    "conditions": list(conditions), "stood_only": stood_only})
 

@@ -14,15 +14,17 @@ import sys
 
 import mujoco
 
-from hbc.core.config import HbcConfig, effective_config
+from hbc.core.config import HbcConfig, effective_config, merged, read_yaml
 from hbc.core.errors import ConfigError
 from hbc.core.limits import check_disk, check_range, frames_megabytes
+from hbc.model.build import contact_options, load_model, model_xml_path
 from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton
+from hbc.model.profile import load_profile_file
 from hbc.model.push import Push
 from hbc.study.registry import check_name
 from hbc.study.runner import run_seeds
-from hbc.trial.setup import prepare
+from hbc.trial.setup import check_step_multiples, prepare
 
 
 def trial_seed(base_seed: int, seed_key: str, index: int) -> int:
@@ -36,6 +38,13 @@ def shard_count(trials: int, per_shard: int) -> int:
 
 def shard_indices(trials: int, per_shard: int, shard: int) -> list[int]:
     return list(range(shard * per_shard, min(trials, (shard + 1) * per_shard)))
+
+
+def condition_settings(study: dict, name: str | None) -> dict:
+    """A condition's settings: the study's, then the condition's own over them (the model
+    profile's go under both, in hbc.core.config.effective_config; the job's threads over all)."""
+    own = study["conditions"][name].get("settings") if name else None
+    return merged(study.get("settings"), own)
 
 
 def condition_duration(study: dict, name: str) -> float:
@@ -92,9 +101,6 @@ def check_study(study: dict, config_files=()) -> dict:
     """Everything about a study config that would fail only once its jobs run, checked before
     any job starts (ConfigError, one line), one section at a time. Returns the model's raw
     profile."""
-    from hbc.core.config import read_yaml
-    from hbc.model.profile import load_profile_file
-
     for path in config_files:  # Snakemake's own YAML reader lets a repeated key win silently
         read_yaml(path, "study config")
     _check_condition_names(study["conditions"])
@@ -133,18 +139,13 @@ def _check_analysis(study: dict) -> None:
 def _check_conditions(study: dict, raw: dict) -> tuple[set, set]:
     """Each condition's settings, muscles and pushes; returns the (condition, muscle) and
     (condition, body) names that only the model can confirm."""
-    from hbc.core.config import merged
-    from hbc.model.build import contact_options, model_xml_path
-    from hbc.trial.setup import check_step_multiples
-
     xml = model_xml_path(raw, study.get("model_path"))
     contact_options(raw)
     timestep = mujoco.MjSpec.from_file(str(xml)).option.timestep  # parsed, not compiled
     exo = study.get("exoskeleton")
     muscle_names, body_names = set(), set()
     for name, spec in study["conditions"].items():
-        check_step_multiples(effective_config(raw.get("settings"), merged(study.get("settings"), spec.get("settings"))),
-                             timestep)
+        check_step_multiples(effective_config(raw.get("settings"), condition_settings(study, name)), timestep)
         condition = Condition.from_spec(name, spec, exo.get("device", {}) if exo else None)
         muscle_names |= {(name, key) for key in condition.muscle_names(raw["muscles"])}
         if condition.push:
@@ -160,8 +161,6 @@ def _check_conditions(study: dict, raw: dict) -> tuple[set, set]:
 
 def _check_model_names(study: dict, raw: dict, muscle_names: set, body_names: set) -> None:
     """Muscles and bodies the conditions name, against the model (loaded only if needed)."""
-    from hbc.model.build import load_model
-
     if not (muscle_names or body_names):
         return
     model = load_model(study["model"], study.get("model_path"))

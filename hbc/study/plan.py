@@ -16,7 +16,7 @@ from types import SimpleNamespace
 from hbc.analysis.push_curve import curve_levels, with_push_curve
 from hbc.baselines.dynsyn import DynSynSettings
 from hbc.baselines.sac_settings import SacSettings
-from hbc.core.config import HbcConfig, effective_config, merged
+from hbc.core.config import HbcConfig, effective_config
 from hbc.model.condition import Condition
 from hbc.records.manifest import DEFAULT_COMMAND, shard_key
 from hbc.records.tables import check_footers
@@ -24,6 +24,7 @@ from hbc.study import job_resources as resources
 from hbc.study.design import (
     check_study,
     condition_duration,
+    condition_settings,
     quiet_conditions,
     reference_condition,
     shard_plan,
@@ -117,9 +118,7 @@ class StudyPlan:
         return self.shards[(wildcards.condition, int(wildcards.shard))]["seeds"]
 
     def condition_settings(self, condition: str | None) -> dict:
-        """The study's settings, then the condition's own (the model profile's apply first)."""
-        own = self.config["conditions"][condition].get("settings") if condition else None
-        return merged(self.config.get("settings"), own)
+        return condition_settings(self.config, condition)
 
     def shard_settings(self, wildcards) -> str:
         return _json(self.condition_settings(wildcards.condition))
