@@ -368,7 +368,7 @@ def test_a_workflow_script_runs_by_hand_for_debugging(study):
         assert events.read_text() == before and log.exists()
     finally:
         os.utime(events, ns=(stat.st_atime_ns, stat.st_mtime_ns))
-    code = ("import json; from hbc.workflow_script import mock_job; "
+    code = ("import json; from hbc.study.workflow_script import mock_job; "
             "j = mock_job('simulate_shard', ['condition=injured', 'shard=0', 'study=config/tiny.yaml']); "
             "print(json.dumps([list(j.params.seeds), j.output.trials, j.log[0]]))")
     r = subprocess.run([sys.executable, "-c", code], cwd=study, capture_output=True, text=True, timeout=300)
