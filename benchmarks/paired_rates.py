@@ -39,7 +39,7 @@ def main():
     common = sorted(old.keys() & new.keys())
     if not common:
         sys.exit("paired_rates: the two files share no seed")
-    stood = {name: {s for s in common if rows[s]["outcome"] == "stood"} for name, rows in (("old", old), ("new", new))}
+    stood = {name: {s for s in common if rows[s]["outcome"] in ("quiet", "stood")} for name, rows in (("old", old), ("new", new))}
     for name, seeds in stood.items():
         w = wilson(len(seeds), len(common))
         print(f"{name}: {len(seeds)} of {len(common)} stood [{w['ci_low']:.2f}, {w['ci_high']:.2f}], seeds {sorted(seeds)}")

@@ -45,7 +45,7 @@ RULES = ["events", "contact_sites", "balance_region", "com_trajectories", "rectu
 QUERIES = {
     "events by condition": "SELECT condition, count(*) n, avg(standing_time) FROM events GROUP BY ALL",
     "mean CoM height of standing frames": "SELECT t.condition, avg(f.com_z) FROM frames f JOIN trials t "
-                                          "USING (trial_id) WHERE t.outcome = 'stood' GROUP BY ALL",
+                                          "USING (trial_id) WHERE t.outcome IN ('quiet', 'stood') GROUP BY ALL",
     "one muscle's mean force, frames": "SELECT t.condition, avg(f.muscle_force[100]) FROM frames f JOIN trials t "
                                        "USING (trial_id) GROUP BY ALL",
     "one muscle's mean force, muscle_means": "SELECT condition, avg(mean_force) FROM muscle_means "

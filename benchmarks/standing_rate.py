@@ -64,7 +64,7 @@ def main():
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
-    stood = sum(r["outcome"] == "stood" for r in rows)
+    stood = sum(r["outcome"] in ("quiet", "stood") for r in rows)
     print(f"{a.model}: {stood}/{len(rows)} stood {a.duration:g} s ({100 * stood / len(rows):.0f} %)")
     return 0
 

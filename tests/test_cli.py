@@ -53,7 +53,7 @@ def test_short_trial_end_to_end(tmp_path):
     assert len(trial) == 1
     row = trial[0]
     assert row["model"] == "myofullbody" and row["seed"] == 3 and row["condition"] == "healthy"
-    assert row["outcome"] in ("stood", "fell", "diverged") and row["particles"] == 4
+    assert row["outcome"] in ("quiet", "stood", "fell", "diverged") and row["particles"] == 4
     assert "mujoco" in row["versions"] and len(row["config_hash"]) == 16
     assert {"python", "cpu"} <= json.loads(row["versions"]).keys()
     frames = pq.read_table(tmp_path / "trial.frames.parquet")

@@ -74,6 +74,7 @@ def legs_profile(path) -> dict:
     for region in UPPER_REGIONS:
         del raw["regions"][region]
     raw["regions"]["trunk"] = ["Full Body"]
+    del raw["standing_measures"]["joints"]["lumbar"]
     path.write_text(yaml.safe_dump(raw))
     return raw
 
@@ -94,7 +95,7 @@ def test_a_legs_and_pelvis_model_stands_a_short_trial_through_its_profile(legs, 
     assert setup.model.nbody < 20 and setup.model.nu < 100  # the upper body and its muscles are gone
     assert setup.cost.pelvis_up is not None
     rows = run_seeds(setup, [1], 0.1, trials_out=tmp_path / "trials.parquet")
-    assert rows[0]["outcome"] in ("stood", "fell") and rows[0]["model"] == "myofullbody-legs"
+    assert rows[0]["outcome"] in ("quiet", "stood", "fell") and rows[0]["model"] == "myofullbody-legs"
     assert np.isfinite(rows[0]["standing_time"])
 
 

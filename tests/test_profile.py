@@ -83,6 +83,7 @@ def test_a_stance_term_needs_support_points_that_name_their_foot(tmp_path):
     def unnamed(r):
         for i, point in enumerate(r["support_points"]):
             point["name"] = f"point{i}"
+        del r["standing_measures"]["heels"]
 
     path = _edited(tmp_path, unnamed)
     with pytest.raises(ConfigError, match="cost.stance=100.0: the stance term needs"):
@@ -114,3 +115,14 @@ def test_keyframes_do_not_stand_as_they_load(ms_human_path):
         mujoco.mj_kinematics(model, d)
         heel, toe = (ground_gap(model, d, model.body(b).id) for b in ("calcn_r", "toes_r"))
         assert heel - toe > 0.01  # stands on the forefoot, heel up
+
+
+def test_standing_measures_name_heel_points_and_known_joint_groups(tmp_path):
+    model, p, _ = build("myofullbody")
+    assert [p.support_points[i].name for i in p.heel_points] == ["heel_r", "heel_l"]
+    assert set(p.measured_joints) == {"hip_flexion", "hip_rotation", "knee", "lumbar"}
+    assert model.jnt_qposadr[model.joint("knee_angle_l").id] in p.measured_joints["knee"]
+    for edit, message in [(lambda r: r["standing_measures"].update(heels=["heel_r", "toe_x"]), "not a support point"),
+                          (lambda r: r["standing_measures"]["joints"].update(wrist=["hip_flexion_r"]), "unknown group")]:
+        with pytest.raises(ProfileError, match=message):
+            build("myofullbody", profile_path=_edited(tmp_path, edit))

@@ -17,6 +17,7 @@ from scipy import stats
 from hbc.analysis import statistics
 from hbc.analysis.statistics import wilson
 from hbc.records.muscle_means import group_means
+from hbc.records.tables import STOOD
 
 B = 2000  # bootstrap resamples
 Z_ALPHA, Z_POWER = stats.norm.ppf(0.975), stats.norm.ppf(0.80)
@@ -107,8 +108,10 @@ def compare(a: dict, b: dict, salt: int = 0) -> tuple[dict, bool]:
 
 
 def standing_rate(outcomes: list[str], duration: float, condition: str) -> dict:
-    """Claim 1: most healthy trials stand for the study's duration."""
-    n, stood = len(outcomes), sum(o == "stood" for o in outcomes)
+    """Claim 1: most healthy trials stand for the study's duration (quiet or not; the note
+    says how many stood quietly, docs/data.md)."""
+    n, stood = len(outcomes), sum(o in STOOD for o in outcomes)
+    quiet = sum(o == "quiet" for o in outcomes)
     w = wilson(stood, n)
     p = stats.binomtest(stood, n, 0.5).pvalue if n else float("nan")
     rate = w["rate"]
@@ -118,7 +121,8 @@ def standing_rate(outcomes: list[str], duration: float, condition: str) -> dict:
     return _row(1, f"HBC keeps healthy standing for {duration:g} s in most trials", "standing rate", condition,
                 value_a=rate, effect=rate, effect_kind="rate", ci_low=w["ci_low"], ci_high=w["ci_high"],
                 test="exact binomial vs 0.5", p_value=p, n=n, paired=False, n_for_80_power=need,
-                verdict=verdict(w["ci_low"], w["ci_high"], 0.5, +1, p), note="95 % Wilson interval")
+                verdict=verdict(w["ci_low"], w["ci_high"], 0.5, +1, p),
+                note=f"95 % Wilson interval; {quiet} of {n} stood quietly")
 
 
 def longer_than_baseline(hbc: dict, baseline: dict, name: str, limit: float, salt: int) -> dict:

@@ -9,6 +9,7 @@ from scipy import stats
 
 from hbc.model import support
 from hbc.records import database, muscle_means
+from hbc.records.tables import STOOD
 
 # the profile's body regions against the regions of the clinical fall studies (data/reference)
 CLINICAL_REGION = {
@@ -251,7 +252,7 @@ def paired_outcomes(pairs: list[dict], level: float = 0.95) -> dict:
     """Paired push test (rows: outcome_without, outcome_with, standing_without, standing_with
     per seed): the four outcome counts, the exact McNemar p-value on the discordant pairs and
     the mean paired difference in standing time (with − without) with its t interval."""
-    stood = np.array([[r["outcome_without"] == "stood", r["outcome_with"] == "stood"] for r in pairs], bool)
+    stood = np.array([[r["outcome_without"] in STOOD, r["outcome_with"] in STOOD] for r in pairs], bool)
     stood = stood.reshape(-1, 2)
     only_with = int((~stood[:, 0] & stood[:, 1]).sum())
     only_without = int((stood[:, 0] & ~stood[:, 1]).sum())

@@ -10,7 +10,7 @@ from hbc.analysis import claims, statistics
 from hbc.model.profile import load_profile_file
 from hbc.records import database, muscle_means
 from hbc.records.muscle_means import muscle_groups
-from hbc.records.tables import file_metadata
+from hbc.records.tables import STOOD, file_metadata
 
 
 def table(path, columns):
@@ -98,7 +98,7 @@ def claims_table(i, p) -> pl.DataFrame:
     # 9-10. the exoskeleton's push test, paired by seed
     if p.exo:
         pairs = database.run_sql_file(con, i.pairs_sql, {"without": p.exo[0], "with_exo": p.exo[1]}).to_dicts()
-        rows.append(claims.push_success([(r["outcome_without"] == "stood", r["outcome_with"] == "stood") for r in pairs]))
+        rows.append(claims.push_success([(r["outcome_without"] in STOOD, r["outcome_with"] in STOOD) for r in pairs]))
         glutei = with_seed(table(i.glutei, {"trial_id": pl.String, "condition": pl.String, "mean": pl.Float64}))
         glutei = glutei.group_by("condition", "seed").agg(pl.col("mean").mean())
         rows.append(claims.gluteal_activation(by_seed(glutei, p.exo[0], "mean"), by_seed(glutei, p.exo[1], "mean")))

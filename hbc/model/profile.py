@@ -6,6 +6,7 @@ compiled model turns names into ids and fails on the first name the model lacks.
 
 from __future__ import annotations
 
+import dataclasses
 import fnmatch
 import functools
 from dataclasses import dataclass
@@ -20,6 +21,7 @@ from hbc.core.config import config_from_dict, read_yaml
 from hbc.core.errors import ConfigError, ProfileError
 from hbc.model.mujoco_tools import object_id
 
+MEASURED_JOINT_GROUPS = ("hip_flexion", "hip_rotation", "knee", "lumbar")  # the standing measures' joints
 REGIONS = ("head", "trunk", "pelvis", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
 _REQUIRED = ("name", "bodies", "support_points", "planned_joints", "posture", "start",
              "muscles", "emg_muscles", "hip_flexion", "regions")
@@ -86,6 +88,10 @@ class Profile:
     emg_muscles: tuple[str, ...]
     hip_flexion: dict[str, int]  # side -> joint id
     body_region: tuple[str, ...]  # region of every body ("world" for body 0)
+    # the quiet-standing measures' heel points (indices of support_points) and joint groups
+    # (group -> qpos addresses); empty when the profile has no standing_measures section
+    heel_points: tuple[int, ...] = ()
+    measured_joints: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
     @property
     def nz(self) -> int:
@@ -148,6 +154,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
     groups, emg = _muscles(raw, model, where)
     hip = {s: _id(model, "joint", raw["hip_flexion"][s], where) for s in ("left", "right")}
     regions = _body_regions(raw, model, where)
+    heels, measured = _standing_measures(raw, model, points, where)
     return Profile(
         name=str(raw["name"]), raw=raw, forward=np.asarray(raw.get("forward", [1, 0, 0]), float),
         head=head, pelvis=pelvis, feet=feet, support_points=points,
@@ -157,6 +164,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         perturbation_std=float(start.get("perturbation_std", 0.0)),
         ground_clearance=float(start.get("ground_clearance", 0.0)),
         muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=regions,
+        heel_points=heels, measured_joints=measured,
     )
 
 
@@ -267,3 +275,24 @@ def _body_regions(raw: dict, model, where: str) -> tuple[str, ...]:
                 if body_region[i] == "other":
                     body_region[i] = region
     return tuple(body_region)
+
+
+
+def _standing_measures(raw: dict, model, points, where: str) -> tuple[tuple[int, ...], dict[str, np.ndarray]]:
+    """The heel points and joint groups the quiet-standing columns measure."""
+    spec = raw.get("standing_measures") or {}
+    names = [p.name for p in points]
+    heels = []
+    for name in spec.get("heels") or []:
+        if name not in names:
+            raise ProfileError(f"profile {where}: standing_measures.heels names {name!r}, not a support point")
+        heels.append(names.index(name))
+    if heels and len(heels) != 2:
+        raise ProfileError(f"profile {where}: standing_measures.heels needs the two heel points, got {len(heels)}")
+    joints = {}
+    for group, members in (spec.get("joints") or {}).items():
+        if group not in MEASURED_JOINT_GROUPS:
+            raise ProfileError(f"profile {where}: standing_measures.joints.{group}: unknown group "
+                               f"(known: {', '.join(MEASURED_JOINT_GROUPS)})")
+        joints[group] = np.array([model.jnt_qposadr[_id(model, "joint", n, where)] for n in members], dtype=int)
+    return tuple(heels), joints

@@ -22,6 +22,10 @@ from hbc.core.errors import HbcError
 CONTACT = pa.struct([("body", pa.string()), ("part", pa.string()), ("force", pa.float64()),
                      ("x", pa.float64()), ("y", pa.float64()), ("z", pa.float64())])
 
+# the outcomes of a trial that stood: `quiet` (within the quiet-standing bounds) and `stood`;
+# the others are `fell` and `diverged` (docs/data.md, "Outcomes")
+STOOD = ("quiet", "stood")
+
 TRIAL_SCHEMA = pa.schema([
     ("trial_id", pa.string()), ("model", pa.string()), ("condition", pa.string()),
     ("condition_changes", pa.string()), ("perturbation", pa.string()),
@@ -40,6 +44,15 @@ TRIAL_SCHEMA = pa.schema([
     ("fall_direction_deg", pa.float64()), ("fall_direction", pa.string()),
     ("foot_slide", pa.float64()), ("stance_spread_change", pa.float64()),
     ("foot_slip", pa.float64()), ("foot_step", pa.float64()), ("foot_steps", pa.int64()),
+    # quiet standing, after the first second (hbc/trial/standing.py)
+    ("settled_foot_slip", pa.float64()), ("heel_distance_change", pa.float64()),
+    ("pelvis_tilt_median_deg", pa.float64()), ("pelvis_tilt_max_deg", pa.float64()),
+    ("pelvis_yaw_max_deg", pa.float64()),
+    ("hip_flexion_median_deg", pa.float64()), ("hip_flexion_max_deg", pa.float64()),
+    ("hip_rotation_median_deg", pa.float64()), ("hip_rotation_max_deg", pa.float64()),
+    ("knee_median_deg", pa.float64()), ("knee_max_deg", pa.float64()),
+    ("lumbar_median_deg", pa.float64()), ("lumbar_max_deg", pa.float64()),
+    ("heels_down_share", pa.float64()),
     ("weakened_saturation", pa.float64()),
     ("wall_time", pa.float64()), ("sim_steps", pa.int64()), ("plans", pa.int64()),
     ("particles", pa.int64()), ("iterations", pa.int64()), ("horizon", pa.float64()),

@@ -12,7 +12,7 @@ from hbc.control.cost import state_from_arrays
 from hbc.model import support
 from hbc.model.device import exo_actuators
 from hbc.model.mujoco_tools import muscle_actuators
-from hbc.model.posture import pelvis_forward, pelvis_forward_local
+from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local
 from hbc.model.profile import Profile
 from hbc.trial.impacts import forces_per_body, ground_hits
 
@@ -38,6 +38,7 @@ class Frames:
     exo_torque: list = field(default_factory=list)  # (2,) N·m left, right; empty without exoskeleton
     exo_power: list = field(default_factory=list)  # (2,) W
     heading: list = field(default_factory=list)  # (2,) the pelvis's forward direction (kept in memory only)
+    pelvis_up: list = field(default_factory=list)  # (3,) its natural-posture up axis, in the world (in memory only)
 
     def drop_incomplete(self) -> None:
         """Drop a last frame whose state was recorded but not its forces."""
@@ -75,6 +76,7 @@ class FrameRecorder:
         self.exo_ids = exo_actuators(model) if setup.condition.exo else None
         self.exo_dofs = model.jnt_dofadr[model.actuator_trnid[self.exo_ids, 0]] if self.exo_ids is not None else None
         self.forward_local = pelvis_forward_local(model, self.profile)
+        self.up_local = pelvis_up_local(model, self.profile)
 
     def heading(self, data) -> np.ndarray:
         """The pelvis's forward direction, horizontal unit vector (world x, y)."""
@@ -99,6 +101,7 @@ class FrameRecorder:
                                                              data.subtree_linvel[None, 0, :2],
                                                              data.qvel[None]))[0]))
         frames.heading.append(self.heading(data))
+        frames.pelvis_up.append(data.xmat[profile.pelvis].reshape(3, 3) @ self.up_local)
 
     def record_forces(self, data) -> None:
         """The same frame's forces."""

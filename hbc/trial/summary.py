@@ -11,6 +11,7 @@ from hbc.model.build import contact_record
 from hbc.model.condition import Condition
 from hbc.records import tables
 from hbc.trial.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
+from hbc.trial.standing import is_quiet, standing_measures
 
 
 def trial_id(model: str, condition: str, seed: int) -> str:
@@ -73,6 +74,18 @@ def fall_measures(result, profile) -> dict:
     return row
 
 
+def quiet_standing(result, profile, row: dict) -> dict:
+    """The quiet-standing columns (hbc/trial/standing.py) over the standing stretch, and the
+    outcome `quiet` for a trial that stood within every bound."""
+    f = result.frames
+    measures = standing_measures(f.time, f.support_points, f.points_in_contact, f.pelvis_up, f.heading, f.qpos,
+                                 profile.q_ref, profile.measured_joints, np.array(profile.heel_points, dtype=int),
+                                 row["standing_time"])
+    if row["outcome"] == "stood" and is_quiet(measures, tuple(profile.measured_joints)):
+        return {**measures, "outcome": "quiet"}
+    return measures
+
+
 def summarise(result, setup, seed: int, duration: float) -> dict:
     """The trial's row (tables.TRIAL_SCHEMA)."""
     profile, condition, applied, config = setup.profile, setup.condition, setup.applied, setup.config
@@ -82,7 +95,7 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
         "condition": condition.name,
         "condition_changes": json.dumps(condition_changes(condition, applied, seed, profile.forward), sort_keys=True),
         "perturbation": "pushed" if condition.push else "quiet",
-        "seed": seed, "duration": duration, **fall_measures(result, profile),
+        "seed": seed, "duration": duration, **_fall_and_standing(result, profile),
         "weakened_saturation": result.weakened_saturation,
         "wall_time": result.wall_time, "sim_steps": result.steps, "plans": result.plans,
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,
@@ -90,6 +103,11 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
         "config": json.dumps(config.to_dict(), sort_keys=True), "config_hash": config.digest(),
         "versions": json.dumps({**tables.package_versions(), **tables.machine()}, sort_keys=True),
     }
+
+
+def _fall_and_standing(result, profile) -> dict:
+    row = fall_measures(result, profile)
+    return {**row, **quiet_standing(result, profile, row)}
 
 
 def frame_metadata(model, profile) -> dict:

@@ -11,7 +11,7 @@ from hbc.analysis.push_curve import GLUTEI_COLUMNS, fit_curves, glutei_pairs, le
 from hbc.model.profile import load_profile_file
 from hbc.records import database, muscle_means
 from hbc.records.muscle_means import group_means, muscle_groups
-from hbc.records.tables import file_metadata, write_dataframe
+from hbc.records.tables import STOOD, file_metadata, write_dataframe
 from hbc.study.workflow_script import job_of
 
 snakemake = job_of(globals())
@@ -19,7 +19,7 @@ inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params
 levels = {r["condition"]: r for r in json.loads(params.levels)}
 con = database.connect(inputs.trials, [], inputs.muscles)
 outcomes = database.run_sql_file(con, inputs.sql, {"conditions": list(levels)}).to_dicts()
-trials = [{**levels[r["condition"]], "seed": r["seed"], "stood": r["outcome"] == "stood"} for r in outcomes]
+trials = [{**levels[r["condition"]], "seed": r["seed"], "stood": r["outcome"] in STOOD} for r in outcomes]
 rates, fits = level_rates(trials), fit_curves(trials)
 write_dataframe(outputs.rates, pl.DataFrame(rates))
 write_dataframe(outputs.fits, pl.DataFrame(fits, schema_overrides={c: pl.Float64 for c in

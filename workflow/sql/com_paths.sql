@@ -1,7 +1,7 @@
 -- CoM paths of a few standing trials and one fall ($reference condition first),
 -- with the starting heel and toe positions (frame 0) for the initial support polygon.
 WITH picked AS (
-    (SELECT trial_id FROM trials WHERE outcome = 'stood'
+    (SELECT trial_id FROM trials WHERE outcome IN ('quiet', 'stood')
      ORDER BY condition <> $reference, condition, seed LIMIT $examples)
     UNION ALL
     (SELECT trial_id FROM trials WHERE outcome = 'fell'

@@ -6,5 +6,5 @@ FROM muscle_means m
 JOIN trials t USING (trial_id)
 WHERE m.period = $period AND m.frames > 0
   AND list_contains($conditions, m.condition) AND list_contains($muscles, m.muscle)
-  AND (NOT $stood_only OR t.outcome = 'stood')
+  AND (NOT $stood_only OR t.outcome IN ('quiet', 'stood'))
 ORDER BY m.condition, m.trial_id, m.muscle_index;

@@ -3,5 +3,5 @@
 SELECT t.condition, f.trial_id, f.support_points AS start_points
 FROM frames f
 JOIN trials t USING (trial_id)
-WHERE f.frame = 0 AND t.outcome = 'stood' AND list_contains($conditions, t.condition)
+WHERE f.frame = 0 AND t.outcome IN ('quiet', 'stood') AND list_contains($conditions, t.condition)
 ORDER BY t.condition, f.trial_id;

@@ -78,6 +78,13 @@ muscles:
   soleus: {left: [soleus_l], right: [soleus_r]}
 emg_muscles: [tibialis_anterior, peroneus_longus, gastrocnemius_medialis, gastrocnemius_lateralis, soleus]
 hip_flexion: {left: hip_flexion_l, right: hip_flexion_r}
+standing_measures:              # what the quiet-standing columns measure (hbc/trial/standing.py, docs/data.md)
+  heels: [heel_r, heel_l]       # support points: both down, and their distance apart
+  joints:                       # off the natural posture, the largest of the group's each frame
+    hip_flexion: [hip_flexion_r, hip_flexion_l]
+    hip_rotation: [hip_rotation_r, hip_rotation_l]
+    knee: [knee_angle_r, knee_angle_l]
+    lumbar: [flex_extension]
 regions:                        # body -> body region, first matching glob wins
   head: [head, neck, head_attach]
   hand: ["*mc_?", "*ph_?", "*thumb_?", "lunate_?", "scaphoid_?", "pisiform_?", "triquetrum_?", "capitate_?", "trapezium_?", "trapezoid_?", "hamate_?"]
