@@ -15,15 +15,27 @@ from concurrent.futures import ProcessPoolExecutor
 from rows import append_rows, seed_list
 
 
-def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None):
+def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None, contact=()):
     import json
+    import tempfile
     import time
 
-    from hbc.core.config import apply_overrides
+    import yaml
+
+    from hbc.core.config import apply_overrides, parse_override
     from hbc.model.condition import Condition
+    from hbc.model.profile import load_profile_file
     from hbc.study.runner import run_seeds
     from hbc.trial.setup import prepare
+    from hbc.trial.standing import COLUMNS
 
+    if contact:  # the model's profile with other contact settings
+        raw = load_profile_file(profile_path or model)
+        raw["contact"] = {**(raw.get("contact") or {}), **{path[0]: value for path, value in map(parse_override, contact)}}
+        folder = tempfile.mkdtemp(prefix="hbc-contact-")
+        profile_path = os.path.join(folder, f"{raw['name']}.yaml")
+        with open(profile_path, "w") as fh:
+            yaml.safe_dump(raw, fh)
     setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
                     apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
     cpu = time.process_time()
@@ -35,9 +47,10 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     cpu = time.process_time() - cpu
     out = {k: row[k] for k in ("model", "condition", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
                                "contact_body_part", "foot_slip", "foot_step", "foot_steps", "foot_slide",
-                               "stance_spread_change", "wall_time", "plans", "sim_steps", "config_hash")}
+                               "stance_spread_change", *COLUMNS, "wall_time", "plans", "sim_steps", "config_hash")}
     return {**out, "cpu_s": cpu, "sim_s_per_cpu_s": row["sim_steps"] * setup.model.opt.timestep / cpu,
-            "settings": " ".join(overrides), "profile": profile_path or ""}
+            "settings": " ".join(overrides), "contact": " ".join(contact),
+            "profile": "" if contact else profile_path or ""}
 
 
 def main():
@@ -53,6 +66,8 @@ def main():
     ap.add_argument("--condition", help='a condition as the study config writes it, in JSON, e.g. '
                     '\'{"push": {"times": [1.0], "force": 90, "duration": 0.2}}\' (default: healthy)')
     ap.add_argument("--profile", help="a profile YAML of your own (e.g. other contact settings)")
+    ap.add_argument("--contact", action="append", default=[], metavar="KEY=VALUE",
+                    help="the profile's contact settings changed, e.g. cone=elliptic, impratio=100, feet_condim=4")
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
     a = ap.parse_args()
@@ -61,7 +76,7 @@ def main():
         os.makedirs(a.frames, exist_ok=True)
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames) for s in seeds]
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames, tuple(a.contact)) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] in ("quiet", "stood") for r in rows)
