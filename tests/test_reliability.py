@@ -253,6 +253,18 @@ BAD_STUDIES = [
     ({"baselines.dynsyn": {"seconds": 1e9}}, "baselines.dynsyn.seconds=1000000000.0"),
     ({"exoskeleton.device": {"torque_limit": float("inf")}}, "exoskeleton.device.torque_limit=inf"),
     ({"conditions.exo_on.exo": {"kp_e": float("nan")}}, "conditions.exo_on.exo.kp_e=nan"),
+    # bounds the schema once held, checked where the values are read (the schema checks types)
+    ({"conditions.healthy.trials": -1}, "conditions.healthy.trials=-1"),
+    ({"conditions.injured.muscle_force_scale": {"rectus_femoris.left": -0.5}},
+     "conditions.injured.muscle_force_scale.rectus_femoris.left=-0.5"),
+    ({"conditions.exo_off.push": {"times": [-1.0], "force": 100.0, "duration": 0.02}}, "conditions.exo_off.push"),
+    ({"base_seed": -3}, "base_seed=-3"),
+    ({"trials_per_shard": 0}, "trials_per_shard=0"),
+    ({"baselines.trials": 0}, "baselines.trials=0"),
+    ({"exoskeleton.tuning.trials": 0}, "exoskeleton.tuning.trials=0"),
+    ({"exoskeleton.tuning.seed": -1}, "exoskeleton.tuning.seed=-1"),
+    ({"analysis.com_examples": -1}, "analysis.com_examples=-1"),
+    ({"analysis.balance_region_mass": 1.5}, "analysis.balance_region_mass=1.5"),
 ]
 
 
@@ -360,3 +372,19 @@ def test_the_plan_file_is_json_without_nan(tmp_path):
         _json({"push": {"force": float("nan")}})
     manifest.write_plan(tmp_path / "plan.json", {"trials/condition=a/shard-0.parquet": {"shard_key": "k"}}, "c")
     assert json.loads((tmp_path / "plan.json").read_text())["command"] == "c"
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda c: c["push_curve"].update(trials=0), "push_curve.trials=0"),
+    (lambda c: c["push_curve"]["levels"][0].update(force=0.0), "push_curve.levels[0].force=0.0"),
+])
+def test_a_push_curve_out_of_range_is_refused_before_any_job(edit, message, monkeypatch):
+    import yaml
+
+    from hbc.study.plan import StudyPlan
+
+    monkeypatch.chdir(ROOT)
+    config = yaml.safe_load((ROOT / "config/tiny_curve.yaml").read_text())
+    edit(config)
+    with pytest.raises(ConfigError, match=message.replace("[", r"\[").replace("]", r"\]")):
+        StudyPlan(config)

@@ -27,6 +27,7 @@ RANGES: dict[str, tuple[float, float, bool, str]] = {
     "evaluation_duration": (0.0, 3600.0, False, "s"),  # a tuning candidate's trials (no record made)
     "time": (0.0, 3600.0, True, "s"),  # a moment of a trial (a push, a rendered frame)
     "push_force": (0.0, 10_000.0, True, "N"),  # about 13 body weights
+    "curve_push_force": (0.0, 10_000.0, False, "N"),  # a push-recovery curve's level
     "push_duration": (0.0, 10.0, False, "s"),
     "particles": (1, 1024, True, ""),
     "iterations": (1, 100, True, ""),
@@ -41,7 +42,9 @@ RANGES: dict[str, tuple[float, float, bool, str]] = {
     "frame_rate": (0.0, 10_000.0, False, "Hz"),
     "fps": (0.0, 240.0, False, "frames/s"),
     "image_pixels": (16, 8192, True, "pixels"),
-    "trials": (0, 100_000, True, ""),  # of a condition, a tuning evaluation, the baselines
+    "trials": (0, 100_000, True, ""),  # of a condition
+    "some_trials": (1, 100_000, True, ""),  # the baselines', a tuning evaluation's, a push-curve level's
+    "examples": (0, 1000, True, ""),  # trials drawn in a figure
     "trials_per_shard": (1, 10_000, True, ""),
     "threads_per_trial": (1, 256, True, ""),
     "iterations_bo": (1, 100_000, True, ""),

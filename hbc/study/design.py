@@ -189,7 +189,7 @@ def _check_numbers(study: dict) -> None:
                   if spec.get("duration") is not None]
     if baselines:
         durations.append(("baselines.duration", baselines.get("duration", 1.0)))
-        check_range("baselines.trials", baselines.get("trials", 0), "trials", label=bad)
+        check_range("baselines.trials", baselines.get("trials", 1), "some_trials", label=bad)
     for key, duration in durations:
         check_range(key, duration, "duration", label=bad)
     check_range("trials_per_shard", study["trials_per_shard"], "trials_per_shard", label=bad)
@@ -201,19 +201,25 @@ def _check_numbers(study: dict) -> None:
         check_range(f"conditions.{name}.trials", spec.get("trials", 0), "trials", label=bad)
     analysis = study.get("analysis") or {}
     for key, kind in (("settle_time", "time"), ("balance_region_mass", "positive_share"),
-                      ("balance_region_bin", "positive_share")):
+                      ("balance_region_bin", "positive_share"), ("com_examples", "examples")):
         if key in analysis:
             check_range(f"analysis.{key}", analysis[key], kind, label=bad)
     tuning = (study.get("exoskeleton") or {}).get("tuning")
     if tuning:
         check_range("exoskeleton.tuning.duration", tuning["duration"], "evaluation_duration", label=bad)
-        check_range("exoskeleton.tuning.trials", tuning["trials"], "trials", label=bad)
+        check_range("exoskeleton.tuning.trials", tuning["trials"], "some_trials", label=bad)
+        check_range("exoskeleton.tuning.seed", tuning.get("seed", 0), "seed", label=bad)
         for key in ("iterations", "initial", "batch"):
             if key in tuning:
                 check_range(f"exoskeleton.tuning.{key}", tuning[key], "iterations_bo", label=bad)
         check_range("exoskeleton.tuning.workers", tuning.get("workers", 1), "workers", label=bad)
-    if study.get("push_curve"):
-        check_range("push_curve.time", study["push_curve"].get("time", 1.0), "time", label=bad)
+    curve = study.get("push_curve")
+    if curve:
+        check_range("push_curve.time", curve.get("time", 1.0), "time", label=bad)
+        check_range("push_curve.trials", curve["trials"], "some_trials", label=bad)
+        for k, level in enumerate(curve["levels"]):
+            check_range(f"push_curve.levels[{k}].force", level["force"], "curve_push_force", label=bad)
+            check_range(f"push_curve.levels[{k}].duration", level["duration"], "push_duration", label=bad)
     sim_seconds = sum(condition_duration(study, name) * int(spec.get("trials", 0)) for name, spec in conditions.items())
     check_disk("results", frames_megabytes(study["model"], sim_seconds, _stored_frame_rate(study)), "the study")
 

@@ -15,16 +15,12 @@ properties:
     description: the study's config file, read in place of config/config.yaml (--config study=FILE)
   base_seed:
     type: integer
-    minimum: 0
   duration:
     type: number
-    exclusiveMinimum: 0
   trials_per_shard:
     type: integer
-    minimum: 1
   threads_per_trial:
     type: integer
-    minimum: 1
     default: 1
   settings:
     type: object
@@ -42,15 +38,13 @@ properties:
       properties:
         trials:
           type: integer
-          minimum: 0
         seed_key:
           type: string
           description: trials of conditions with the same key share seeds (default the name)
         duration:
           type: number
           description: simulated seconds of this condition's trials (default the study's duration)
-        # the types only: a condition's values are checked where it is defined (hbc/model/condition.py)
-        muscle_force_scale:
+                muscle_force_scale:
           type: object
           additionalProperties:
             type: number
@@ -90,10 +84,10 @@ properties:
           additionalProperties: false
           required: [force, duration]
           properties:
-            force: {type: number, exclusiveMinimum: 0}
-            duration: {type: number, exclusiveMinimum: 0}
-      trials: {type: integer, minimum: 1}
-      time: {type: number, minimum: 0, default: 1.0}
+            force: {type: number}
+            duration: {type: number}
+      trials: {type: integer}
+      time: {type: number, default: 1.0}
       duration:
         type: number
         description: simulated seconds of a curve trial (default the study's duration)
@@ -122,8 +116,8 @@ properties:
         minItems: 1
         # names of hbc/study/registry.py's CONTROLLERS registry, checked by hbc.study.design.check_study
         items: {type: string}
-      trials: {type: integer, minimum: 1}
-      duration: {type: number, exclusiveMinimum: 0}
+      trials: {type: integer}
+      duration: {type: number}
       sac:
         type: object
         description: SAC's training budget and settings (hbc/baselines/sac.py SacSettings); DynSyn trains on the same
@@ -151,18 +145,17 @@ properties:
         additionalProperties: false
         required: [iterations, initial, trials, duration]
         properties:
-          iterations: {type: integer, minimum: 1}
-          initial: {type: integer, minimum: 1}
-          trials: {type: integer, minimum: 1}
-          duration: {type: number, exclusiveMinimum: 0}
-          seed: {type: integer, minimum: 0, default: 0}
-          workers: {type: integer, minimum: 1, default: 2}
+          iterations: {type: integer}
+          initial: {type: integer}
+          trials: {type: integer}
+          duration: {type: number}
+          seed: {type: integer, default: 0}
+          workers: {type: integer, default: 2}
           objective:
             enum: [cost, standing_time]
             description: a candidate's score, −(mean cumulative balance cost) or the mean standing time (hbc/tuning/exo.py)
           batch:
             type: integer
-            minimum: 1
             description: candidates per BO step, proposed together by qLogNoisyExpectedImprovement and evaluated at once (1 = sequential log-EI)
           push:
             type: [object, "null"]
@@ -191,18 +184,13 @@ properties:
         description: conditions of the balance region and muscle figures (default those without pushes)
       settle_time:
         type: number
-        minimum: 0
         default: 0.5
       balance_region_mass:
         type: number
-        exclusiveMinimum: 0
-        maximum: 1
         default: 0.5
       balance_region_bin:
         type: number
-        exclusiveMinimum: 0
         default: 0.002
       com_examples:
         type: integer
-        minimum: 0
         default: 3
