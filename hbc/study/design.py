@@ -154,6 +154,8 @@ def _check_conditions(study: dict, raw: dict) -> tuple[set, set]:
             if late:
                 raise ConfigError(f"conditions.{name}.push: a push at {late[0]} s, at or after the trial's end "
                                   f"(duration {duration} s)")
+            if condition.push.body == "head" and raw["bodies"].get("head") is None:
+                raise ConfigError(f"conditions.{name}.push.body: the profile has no head (push another body by its name)")
             if condition.push.body not in ("pelvis", "head"):
                 body_names.add((name, condition.push.body))
     return muscle_names, body_names
