@@ -10,7 +10,9 @@ from hbc.model.build import build
 from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton, actuator_name
 from hbc.model.push import Push
+from hbc.records.tables import GROUND_REACTION_COLUMNS
 from hbc.trial.frames import ground_contacts
+from hbc.trial.ground_reaction import foot_bodies_of, foot_reactions
 from hbc.trial.loop import push_body
 
 
@@ -26,9 +28,11 @@ def force_mismatch(trials_path, frames_path) -> dict:
     """Every frame of every trial replayed with mj_forward from its recorded qpos, qvel,
     activation (and exoskeleton torque and push, where the condition has them): the share
     of body-frames whose ground force, and of frames where some muscle force, differs from
-    the recorded one by more than 2 % (of at least 20 N and 5 N)."""
+    the recorded one by more than 2 % (of at least 20 N and 5 N), and of foot-frames whose
+    vertical ground reaction does (of at least 20 N) or, loaded with 20 N or more, whose
+    centre of pressure moved 2 mm or more."""
     frames = pq.read_table(frames_path).to_pylist()
-    bad = total = mbad = mtotal = 0
+    bad = total = mbad = mtotal = gbad = gtotal = 0
     for row in pq.read_table(trials_path).to_pylist():
         condition = _condition(row)
         model, profile, _ = build(row["model"], condition=condition)
@@ -37,6 +41,7 @@ def force_mismatch(trials_path, frames_path) -> dict:
         exo = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator_name(s)) for s in ("left", "right")]
         pushes = condition.push.schedule(row["seed"], profile.forward) if condition.push else []
         pushed = push_body(model, profile, condition.push.body) if condition.push else -1
+        feet = foot_bodies_of(profile, model)
         for f in (f for f in frames if f["trial_id"] == row["trial_id"]):
             data.qpos[:], data.qvel[:] = f["qpos"], f["qvel"]
             data.act[model.actuator_actadr[muscles]] = f["activation"]
@@ -52,8 +57,15 @@ def force_mismatch(trials_path, frames_path) -> dict:
                 e, r = true.get(body, 0.0), recorded.get(body, 0.0)
                 total += 1
                 bad += not abs(r - e) <= 0.02 * max(e, 20.0)
+            replayed = foot_reactions(model, data, feet).ravel()
+            stored = np.array([f[c] for c in GROUND_REACTION_COLUMNS], float)
+            for side in range(2):
+                (fz, x, y), (rz, rx, ry) = replayed[6 * side + 2:6 * side + 5], stored[6 * side + 2:6 * side + 5]
+                gtotal += 1
+                gbad += not (abs(rz - fz) <= 0.02 * max(fz, 20.0)
+                             and (fz < 20.0 or np.hypot(rx - x, ry - y) < 0.002))
             want, got = data.actuator_force[muscles], np.asarray(f["muscle_force"], float)
             mtotal += 1
             mbad += bool(np.any(~(np.abs(got - want) <= 0.02 * np.maximum(np.abs(want), 5.0))))
     return {"body_frames": total, "contact_share": bad / max(total, 1), "frames": mtotal,
-            "muscle_share": mbad / max(mtotal, 1)}
+            "muscle_share": mbad / max(mtotal, 1), "foot_frames": gtotal, "ground_reaction_share": gbad / max(gtotal, 1)}

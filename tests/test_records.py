@@ -27,6 +27,7 @@ def _frames(n=3, nq=4, nm=2):
         f.cost.append(2.0 + i)
         f.exo_torque.append(np.array([1.0, -1.0], np.float32))
         f.exo_power.append(np.array([0.5, 0.0], np.float32))
+        f.ground_reaction.append(np.arange(18.0).reshape(3, 6) + i)
     return f
 
 
@@ -43,6 +44,8 @@ def test_frames_round_trip_through_parquet(tmp_path):
     assert len(rows[2]["contacts"]) == 3 and rows[2]["contacts"][0]["part"] == "foot"
     assert rows[1]["com_y"] == pytest.approx(0.1)
     assert rows[2]["cost"] == 4.0 and rows[0]["exo_torque"] == [1.0, -1.0]
+    assert [rows[1][c] for c in tables.GROUND_REACTION_COLUMNS] == list(np.arange(18.0) + 1)
+    assert rows[0]["right_fz"] == 2.0 and rows[0]["left_cop_x"] == 9.0 and rows[0]["tz"] == 17.0
 
 
 def test_frames_without_an_exoskeleton_have_empty_exo_lists():

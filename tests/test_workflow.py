@@ -138,6 +138,7 @@ def test_shard_forces_belong_to_their_frames(study, condition):
                            study / f"results/frames/condition={condition}/shard-0.parquet")
     assert check["frames"] > 20 and check["body_frames"] >= check["frames"]
     assert check["contact_share"] <= 0.01 and check["muscle_share"] <= 0.01, check
+    assert check["foot_frames"] == 2 * check["frames"] and check["ground_reaction_share"] <= 0.01, check
 
 
 def test_events_say_what_each_trial_was(study):

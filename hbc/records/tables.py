@@ -22,6 +22,10 @@ from hbc.core.errors import HbcError
 CONTACT = pa.struct([("body", pa.string()), ("part", pa.string()), ("force", pa.float64()),
                      ("x", pa.float64()), ("y", pa.float64()), ("z", pa.float64())])
 
+# per frame, the ground reaction under the right foot, the left and both (hbc/trial/ground_reaction.py)
+GROUND_REACTION_COLUMNS = tuple(f"{side}{c}" for side in ("right_", "left_", "")
+                                for c in ("fx", "fy", "fz", "cop_x", "cop_y", "tz"))
+
 # the outcomes of a trial that stood: `quiet` (within the quiet-standing bounds) and `stood`;
 # the others are `fell` and `diverged` (docs/data.md, "Outcomes")
 STOOD = ("quiet", "stood")
@@ -53,6 +57,7 @@ TRIAL_SCHEMA = pa.schema([
     ("knee_median_deg", pa.float64()), ("knee_max_deg", pa.float64()),
     ("lumbar_median_deg", pa.float64()), ("lumbar_max_deg", pa.float64()),
     ("heels_down_share", pa.float64()),
+    ("body_weight", pa.float64()),
     ("weakened_saturation", pa.float64()),
     ("wall_time", pa.float64()), ("sim_steps", pa.int64()), ("plans", pa.int64()),
     ("particles", pa.int64()), ("iterations", pa.int64()), ("horizon", pa.float64()),
@@ -69,6 +74,7 @@ FRAME_SCHEMA = pa.schema([
     ("qpos", pa.list_(pa.float64())), ("qvel", pa.list_(pa.float32())),
     ("muscle_force", pa.list_(pa.float32())), ("activation", pa.list_(pa.float32())),
     ("contacts", pa.list_(CONTACT)), ("plan_cost", pa.float64()), ("cost", pa.float64()),
+    *[(column, pa.float32()) for column in GROUND_REACTION_COLUMNS],
     ("exo_torque", pa.list_(pa.float32())), ("exo_power", pa.list_(pa.float32())),
 ])
 
@@ -142,6 +148,7 @@ def frames_table(trial_id: str, frames, every: int = 1) -> pa.Table:
         "muscle_force": [rounded_mantissa(f) for f in pick(frames.muscle_force)],
         "activation": [rounded_mantissa(a) for a in pick(frames.activation)],
         "contacts": contacts, "plan_cost": pick(frames.plan_cost), "cost": pick(frames.cost),
+        **dict(zip(GROUND_REACTION_COLUMNS, np.array(pick(frames.ground_reaction), np.float32).reshape(n, 18).T)),
         "exo_torque": pick(frames.exo_torque) if frames.exo_torque else [[]] * n,
         "exo_power": pick(frames.exo_power) if frames.exo_power else [[]] * n,
     }

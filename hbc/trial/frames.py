@@ -14,6 +14,7 @@ from hbc.model.device import exo_actuators
 from hbc.model.mujoco_tools import muscle_actuators
 from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local
 from hbc.model.profile import Profile
+from hbc.trial.ground_reaction import foot_bodies_of, foot_reactions
 from hbc.trial.impacts import forces_per_body, ground_hits
 
 
@@ -38,6 +39,7 @@ class Frames:
     exo_torque: list = field(default_factory=list)  # (2,) N·m left, right; empty without exoskeleton
     exo_power: list = field(default_factory=list)  # (2,) W
     heading: list = field(default_factory=list)  # (2,) the pelvis's forward direction (kept in memory only)
+    ground_reaction: list = field(default_factory=list)  # (3, 6) right, left, both: hbc/trial/ground_reaction.py
     pelvis_up: list = field(default_factory=list)  # (3,) its natural-posture up axis, in the world (in memory only)
 
     def drop_incomplete(self) -> None:
@@ -77,6 +79,7 @@ class FrameRecorder:
         self.exo_dofs = model.jnt_dofadr[model.actuator_trnid[self.exo_ids, 0]] if self.exo_ids is not None else None
         self.forward_local = pelvis_forward_local(model, self.profile)
         self.up_local = pelvis_up_local(model, self.profile)
+        self.foot_bodies = foot_bodies_of(self.profile, model)
 
     def heading(self, data) -> np.ndarray:
         """The pelvis's forward direction, horizontal unit vector (world x, y)."""
@@ -109,6 +112,7 @@ class FrameRecorder:
         contacts = ground_contacts(model, data, profile)
         hull, in_contact = support_polygon(profile, frames.support_points[-1], contacts, model)
         frames.contacts.append(contacts)
+        frames.ground_reaction.append(foot_reactions(model, data, self.foot_bodies))
         frames.points_in_contact.append(in_contact)
         frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
         frames.com_inside.append(support.contains(hull, frames.com[-1][:2]))

@@ -96,6 +96,7 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
         "condition_changes": json.dumps(condition_changes(condition, applied, seed, profile.forward), sort_keys=True),
         "perturbation": "pushed" if condition.push else "quiet",
         "seed": seed, "duration": duration, **_fall_and_standing(result, profile),
+        "body_weight": result.body_weight,
         "weakened_saturation": result.weakened_saturation,
         "wall_time": result.wall_time, "sim_steps": result.steps, "plans": result.plans,
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,

@@ -1,5 +1,5 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: hbc study configuration (config/config.yaml)
+description: hbc study configuration (config/config.yaml). Types and structure only; every number's range is checked by hbc where it is read (hbc/core/limits.py, README "Limits")
 type: object
 additionalProperties: false
 required: [model, base_seed, duration, trials_per_shard, conditions]
@@ -44,7 +44,7 @@ properties:
         duration:
           type: number
           description: simulated seconds of this condition's trials (default the study's duration)
-                muscle_force_scale:
+        muscle_force_scale:
           type: object
           additionalProperties:
             type: number
