@@ -294,7 +294,7 @@ def test_changing_the_exoskeleton_tuning_reruns_it_and_exo_on_only(study):
 
 # the checks themselves are unit-tested in test_study_plan.py; these show the workflow runs them
 @pytest.mark.parametrize("bad, message", [
-    ("duration: -1", "exclusiveMinimum"),
+    ("duration: -1", "duration=-1"),  # the schema checks types; hbc checks the range
     ("model: robot-dog", "unknown model or profile 'robot-dog'"),
     ("conditions: {pushed: {trials: 1, push: {times: [0.02], force: 10, duration: 0.01, body: wing}}}",
      "no body 'wing'"),
