@@ -75,6 +75,7 @@ def legs_profile(path) -> dict:
         del raw["regions"][region]
     raw["regions"]["trunk"] = ["Full Body"]
     del raw["standing_measures"]["joints"]["lumbar"]
+    raw["contact_sites"] = [bone for bone in raw["contact_sites"] if bone["from"].startswith("femur")]
     path.write_text(yaml.safe_dump(raw))
     return raw
 

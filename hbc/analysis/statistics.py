@@ -8,15 +8,9 @@ import numpy as np
 from scipy import stats
 
 from hbc.model import support
+from hbc.model.profile import CLINICAL_REGION
 from hbc.records import database, muscle_means
 from hbc.records.tables import STOOD
-
-# the profile's body regions against the regions of the clinical fall studies (data/reference)
-CLINICAL_REGION = {
-    "head": "head", "trunk": "torso_shoulder", "pelvis": "hip_pelvis", "upper_arm": "shoulder_upper_arm",
-    "forearm": "elbow_forearm", "hand": "hand_wrist", "thigh": "hip_pelvis", "shank": "knee_shin",
-    "foot": "foot",
-}
 
 
 def body_axes(forward) -> tuple[np.ndarray, np.ndarray]:
@@ -212,11 +206,13 @@ def contact_sites(df, forward) -> tuple[dict, list[dict]]:
     positions = []
     for row in df.iter_rows(named=True):
         cause, part = row["perturbation"], row["contact_body_part"]
+        site = row.get("contact_site") or CLINICAL_REGION.get(part)  # a record made before sites: by region
         counts.setdefault(cause, {})
         counts[cause][part] = counts[cause].get(part, 0) + 1
         ap, ml = to_body_frame(np.array([row["contact_x"], row["contact_y"]]), starts[row["trial_id"]][1], forward) * 1e3
         positions.append({"condition": row["condition"], "perturbation": cause, "trial_id": row["trial_id"],
-                          "body": row["contact_body"], "part": part, "clinical_region": CLINICAL_REGION.get(part),
+                          "body": row["contact_body"], "part": part, "clinical_region": site,
+                          "site_fraction": row.get("contact_site_fraction"),
                           "ap": float(ap), "ml": float(ml), "fall_duration": row["fall_duration"],
                           "contact_force": row["contact_force"], "contact_force_bw": row["contact_force_bw"],
                           "impact_velocity_z": row["impact_velocity_z"], "fall_direction": row["fall_direction"]})

@@ -21,6 +21,12 @@ from hbc.core.config import config_from_dict, read_yaml
 from hbc.core.errors import ConfigError, ProfileError
 from hbc.model.mujoco_tools import object_id
 
+# the profile's body regions against the regions of the clinical fall studies (data/reference)
+CLINICAL_REGION = {
+    "head": "head", "trunk": "torso_shoulder", "pelvis": "hip_pelvis", "upper_arm": "shoulder_upper_arm",
+    "forearm": "elbow_forearm", "hand": "hand_wrist", "thigh": "hip_pelvis", "shank": "knee_shin",
+    "foot": "foot",
+}
 MEASURED_JOINT_GROUPS = ("hip_flexion", "hip_rotation", "knee", "lumbar")  # the standing measures' joints
 REGIONS = ("head", "trunk", "pelvis", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
 _REQUIRED = ("name", "bodies", "support_points", "planned_joints", "posture", "start",
@@ -91,6 +97,9 @@ class Profile:
     # the quiet-standing measures' heel points (indices of support_points) and joint groups
     # (group -> qpos addresses); empty when the profile has no standing_measures section
     heel_points: tuple[int, ...] = ()
+    # long bones whose contacts take the clinical site of the nearer end: body -> (the bone's
+    # proximal and distal landmark bodies, whose origins are the joint centres, and the two sites)
+    long_bones: dict[int, tuple[int, int, str, str]] = dataclasses.field(default_factory=dict)
     measured_joints: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
     @property
@@ -155,6 +164,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
     hip = {s: _id(model, "joint", raw["hip_flexion"][s], where) for s in ("left", "right")}
     regions = _body_regions(raw, model, where)
     heels, measured = _standing_measures(raw, model, points, where)
+    bones = _long_bones(raw, model, where)
     return Profile(
         name=str(raw["name"]), raw=raw, forward=np.asarray(raw.get("forward", [1, 0, 0]), float),
         head=head, pelvis=pelvis, feet=feet, support_points=points,
@@ -164,7 +174,7 @@ def resolve(raw: dict[str, Any], model: mujoco.MjModel) -> Profile:
         perturbation_std=float(start.get("perturbation_std", 0.0)),
         ground_clearance=float(start.get("ground_clearance", 0.0)),
         muscle_groups=groups, emg_muscles=emg, hip_flexion=hip, body_region=regions,
-        heel_points=heels, measured_joints=measured,
+        heel_points=heels, measured_joints=measured, long_bones=bones,
     )
 
 
@@ -296,3 +306,20 @@ def _standing_measures(raw: dict, model, points, where: str) -> tuple[tuple[int,
                                f"(known: {', '.join(MEASURED_JOINT_GROUPS)})")
         joints[group] = np.array([model.jnt_qposadr[_id(model, "joint", n, where)] for n in members], dtype=int)
     return tuple(heels), joints
+
+
+def _long_bones(raw: dict, model, where: str) -> dict[int, tuple[int, int, str, str]]:
+    """The contact_sites section: each long bone's bodies, its proximal and distal landmark
+    bodies and the clinical sites of its two halves."""
+    sites = set(CLINICAL_REGION.values())
+    bones = {}
+    for k, bone in enumerate(raw.get("contact_sites") or []):
+        here = f"contact_sites[{k}]"
+        if not isinstance(bone, dict) or set(bone) != {"bodies", "from", "to", "sites"}:
+            raise ProfileError(f"profile {where}: {here} needs bodies, from, to and sites")
+        if len(bone["sites"]) != 2 or not set(bone["sites"]) <= sites:
+            raise ProfileError(f"profile {where}: {here}.sites must be two of {', '.join(sorted(sites))}")
+        ends = (_id(model, "body", bone["from"], where), _id(model, "body", bone["to"], where))
+        for name in bone["bodies"]:
+            bones[_id(model, "body", name, where)] = (*ends, *bone["sites"])
+    return bones

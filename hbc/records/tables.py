@@ -38,6 +38,7 @@ TRIAL_SCHEMA = pa.schema([
     ("fall_onset_time", pa.float64()), ("contact_time", pa.float64()), ("fall_duration", pa.float64()),
     ("first_touch_time", pa.float64()),
     ("contact_body", pa.string()), ("contact_body_part", pa.string()),
+    ("contact_site", pa.string()), ("contact_site_fraction", pa.float64()),
     ("contact_x", pa.float64()), ("contact_y", pa.float64()), ("contact_z", pa.float64()),
     ("contact_force", pa.float64()), ("contact_force_bw", pa.float64()),
     ("impact_velocity_z", pa.float64()), ("impact_speed", pa.float64()), ("contact_com_vz", pa.float64()),

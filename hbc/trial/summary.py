@@ -9,6 +9,8 @@ import numpy as np
 
 from hbc.model.build import contact_record
 from hbc.model.condition import Condition
+from hbc.model.mujoco_tools import posed
+from hbc.model.profile import CLINICAL_REGION
 from hbc.records import tables
 from hbc.trial.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
 from hbc.trial.standing import is_quiet, standing_measures
@@ -33,6 +35,20 @@ def condition_changes(condition: Condition, applied: dict, seed: int, forward=(1
 TOUCH_REGIONS = ("head", "pelvis", "hand")  # first touches recorded for hip-fracture and head-injury risk
 
 
+def contact_site(model, profile, body: int, position, qpos) -> tuple[str | None, float | None]:
+    """The clinical site of a contact: on a long bone of the profile's contact_sites, that of
+    the nearer end by where the contact point lies between the bone's two joint centres (the
+    fraction of the way from the proximal one, at the frame's posture); elsewhere the clinical
+    region of the body's region."""
+    if body in profile.long_bones:
+        proximal, distal, near, far = profile.long_bones[body]
+        d = posed(model, qpos)
+        a, b = d.xpos[proximal], d.xpos[distal]
+        fraction = float((np.asarray(position) - a) @ (b - a) / max(float((b - a) @ (b - a)), 1e-12))
+        return (near if fraction < 0.5 else far), fraction
+    return CLINICAL_REGION.get(profile.body_region[body]), None
+
+
 def fall_measures(result, profile) -> dict:
     """The trial row's fall columns: events, contact event, impact measures, direction, slide."""
     f, touches = result.frames, result.touches
@@ -54,6 +70,11 @@ def fall_measures(result, profile) -> dict:
             contact_force=touches.force[k], contact_force_bw=touches.force[k] / result.body_weight,
             impact_velocity_z=float(first.velocity[2]), impact_speed=float(np.linalg.norm(first.velocity)),
             contact_com_vz=float(touches.com_velocity[k][2]))
+    contact.update(contact_site=None, contact_site_fraction=None)
+    if ev.contact_index is not None:
+        contact["contact_site"], contact["contact_site_fraction"] = contact_site(
+            touches.model, profile, touches.body[ev.contact_index], touches.pos[ev.contact_index],
+            f.qpos[min(int(np.searchsorted(f.time, touches.time[ev.contact_index])), len(f.time) - 1)])
     row.update(contact)
     for region in TOUCH_REGIONS:
         t = touches.first_touch_time([b for b, r in enumerate(profile.body_region) if r == region])

@@ -85,6 +85,13 @@ standing_measures:              # what the quiet-standing columns measure (hbc/t
     hip_rotation: [hip_rotation_r, hip_rotation_l]
     knee: [knee_angle_r, knee_angle_l]
     lumbar: [flex_extension]
+contact_sites:                  # long bones: a contact takes the clinical site of the nearer end (docs/data.md)
+  - {bodies: [femur_r, patella_r], from: femur_r, to: tibia_r, sites: [hip_pelvis, knee_shin]}
+  - {bodies: [humerus_r], from: humerus_r, to: ulna_r, sites: [shoulder_upper_arm, elbow_forearm]}
+  - {bodies: [ulna_r, radius_r], from: ulna_r, to: lunate_r, sites: [elbow_forearm, hand_wrist]}
+  - {bodies: [femur_l, patella_l], from: femur_l, to: tibia_l, sites: [hip_pelvis, knee_shin]}
+  - {bodies: [humerus_l], from: humerus_l, to: ulna_l, sites: [shoulder_upper_arm, elbow_forearm]}
+  - {bodies: [ulna_l, radius_l], from: ulna_l, to: lunate_l, sites: [elbow_forearm, hand_wrist]}
 regions:                        # body -> body region, first matching glob wins
   head: [head, neck, head_attach]
   hand: ["*mc_?", "*ph_?", "*thumb_?", "lunate_?", "scaphoid_?", "pisiform_?", "triquetrum_?", "capitate_?", "trapezium_?", "trapezoid_?", "hamate_?"]

@@ -9,7 +9,7 @@ SELECT * FROM read_parquet({trials}, hive_partitioning = true, union_by_name = t
 CREATE OR REPLACE VIEW events AS
 SELECT trial_id, model, condition, perturbation, seed, outcome, standing_time,
        fall_onset_time, first_touch_time, contact_time, fall_duration, onset_to_touch,
-       contact_body, contact_body_part, contact_x, contact_y, contact_z,
+       contact_body, contact_body_part, contact_site, contact_site_fraction, contact_x, contact_y, contact_z,
        contact_force, contact_force_bw, impact_velocity_z, impact_speed, contact_com_vz,
        head_touched, head_touch_time, pelvis_touched, pelvis_touch_time, hand_touched, hand_touch_time,
        fall_direction_deg, fall_direction, foot_slide, stance_spread_change
