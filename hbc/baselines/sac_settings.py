@@ -63,10 +63,11 @@ class SacSettings:
     # Humanoid ends an episode when its torso leaves healthy_z_range, so that a fall's costly
     # stretch (a collapsing body's cost passes the bonus at about 0.96 of its start height)
     # does not make the shortest episode the best paid. Measured with the paper config's
-    # settings, one training each (docs/status.md, session 36): `unhealthy` stood SAC shorter
-    # at 20,000 and 50,000 decisions and DynSyn shorter at 20,000, longer at 50,000; with a
-    # bonus of 100 at the default budget, over 8 training seeds, neither agent measurably
-    # longer (session 37). So the default stays
+    # settings, one training each (docs/status.md, "the learned baselines' episode end"):
+    # `unhealthy` stood SAC shorter at 20,000 and 50,000 decisions and DynSyn shorter at
+    # 20,000, longer at 50,000; with a bonus of 100 at the default budget, over 8 training
+    # seeds, neither agent measurably longer (docs/status.md, "The two episode ends"). So the
+    # default stays
     episode_end: str = "body_touch"
     # of the start CoM height; HBC's MyoFullBody trials that stood their pushes kept 0.975 or
     # more (the push curve's 56 standing trials)
