@@ -12,7 +12,7 @@ from hbc.model.device import Exoskeleton, actuator_name
 from hbc.model.push import Push
 from hbc.records.tables import GROUND_REACTION_COLUMNS
 from hbc.trial.frames import ground_contacts
-from hbc.trial.ground_reaction import foot_bodies_of, foot_reactions
+from hbc.trial.ground_reaction import foot_reactions, foot_sides
 from hbc.trial.loop import push_body
 
 
@@ -41,7 +41,7 @@ def force_mismatch(trials_path, frames_path) -> dict:
         exo = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator_name(s)) for s in ("left", "right")]
         pushes = condition.push.schedule(row["seed"], profile.forward) if condition.push else []
         pushed = push_body(model, profile, condition.push.body) if condition.push else -1
-        feet = foot_bodies_of(profile, model)
+        feet = foot_sides(profile, model)
         for f in (f for f in frames if f["trial_id"] == row["trial_id"]):
             data.qpos[:], data.qvel[:] = f["qpos"], f["qvel"]
             data.act[model.actuator_actadr[muscles]] = f["activation"]

@@ -14,7 +14,7 @@ from hbc.model.device import exo_actuators
 from hbc.model.mujoco_tools import muscle_actuators
 from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local
 from hbc.model.profile import Profile
-from hbc.trial.ground_reaction import foot_bodies_of, foot_reactions
+from hbc.trial.ground_reaction import foot_reactions, foot_sides
 from hbc.trial.impacts import forces_per_body, ground_hits
 
 
@@ -79,7 +79,7 @@ class FrameRecorder:
         self.exo_dofs = model.jnt_dofadr[model.actuator_trnid[self.exo_ids, 0]] if self.exo_ids is not None else None
         self.forward_local = pelvis_forward_local(model, self.profile)
         self.up_local = pelvis_up_local(model, self.profile)
-        self.foot_bodies = foot_bodies_of(self.profile, model)
+        self.foot_side = foot_sides(self.profile, model)
 
     def heading(self, data) -> np.ndarray:
         """The pelvis's forward direction, horizontal unit vector (world x, y)."""
@@ -112,7 +112,7 @@ class FrameRecorder:
         contacts = ground_contacts(model, data, profile)
         hull, in_contact = support_polygon(profile, frames.support_points[-1], contacts, model)
         frames.contacts.append(contacts)
-        frames.ground_reaction.append(foot_reactions(model, data, self.foot_bodies))
+        frames.ground_reaction.append(foot_reactions(model, data, self.foot_side))
         frames.points_in_contact.append(in_contact)
         frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
         frames.com_inside.append(support.contains(hull, frames.com[-1][:2]))

@@ -25,27 +25,27 @@ def contact_wrenches(model: mujoco.MjModel, data: mujoco.MjData, contacts) -> tu
     """The floor's force (n, 3) and torque (n, 3) on the other geom of each contact, world axes.
     MuJoCo's contact force acts on geom2 along the contact frame, whose normal points from
     geom1 to geom2: on the foot when the floor is geom1, opposite when the foot is."""
-    forces, torques = np.zeros((len(contacts), 3)), np.zeros((len(contacts), 3))
-    f6 = np.zeros(6)
+    contacts = np.asarray(contacts, dtype=int)
+    local = np.zeros((len(contacts), 6))
     for k, i in enumerate(contacts):
-        mujoco.mj_contactForce(model, data, int(i), f6)
-        frame = data.contact.frame[i].reshape(3, 3)  # rows: normal, tangent 1, tangent 2
-        sign = 1.0 if model.geom_bodyid[data.contact.geom1[i]] == 0 else -1.0
-        forces[k] = sign * (frame.T @ f6[:3])
-        torques[k] = sign * (frame.T @ f6[3:])
-    return forces, torques
+        mujoco.mj_contactForce(model, data, int(i), local[k])
+    con = data.contact  # one view of the contact arrays: each access to data.contact builds one
+    frames = con.frame[contacts].reshape(-1, 3, 3)  # rows: normal, tangent 1, tangent 2
+    sign = np.where(model.geom_bodyid[con.geom1[contacts]] == 0, 1.0, -1.0)[:, None]
+    return (sign * np.einsum("nji,nj->ni", frames, local[:, :3]),
+            sign * np.einsum("nji,nj->ni", frames, local[:, 3:]))
 
 
-def foot_reactions(model: mujoco.MjModel, data: mujoco.MjData, foot_bodies: dict[str, np.ndarray]) -> np.ndarray:
-    """(3, 6) the right foot's, the left foot's and both feet's COMPONENTS. foot_bodies: side ->
-    the ids of that foot's bodies. A foot off the floor has zero force and a NaN centre of
-    pressure."""
+def foot_reactions(model: mujoco.MjModel, data: mujoco.MjData, foot_side: np.ndarray) -> np.ndarray:
+    """(3, 6) the right foot's, the left foot's and both feet's COMPONENTS. foot_side: every
+    body's index in SIDES, -1 off the feet (foot_sides). A foot off the floor has zero force
+    and a NaN centre of pressure."""
     hit, bodies = ground_hits(model, data)
     forces, torques = contact_wrenches(model, data, hit)
     positions = data.contact.pos[hit] if len(hit) else np.zeros((0, 3))
     out = np.full((3, 6), np.nan)
-    masks = [np.isin(bodies, foot_bodies[side]) for side in SIDES]
-    for row, mask in enumerate(masks + [masks[0] | masks[1]]):
+    side = foot_side[bodies]
+    for row, mask in enumerate((side == 0, side == 1, side >= 0)):
         out[row] = reaction(forces[mask], torques[mask], positions[mask])
     return out
 
@@ -63,8 +63,12 @@ def reaction(forces: np.ndarray, torques: np.ndarray, positions: np.ndarray) -> 
     return out
 
 
-def foot_bodies_of(profile, model) -> dict[str, np.ndarray]:
-    """side -> the ids of that foot's bodies (the profile's feet, by their names' _r/_l suffix)."""
-    names = {b: model.body(b).name for b in profile.feet}
-    return {"right": np.array([b for b, n in names.items() if n.endswith("_r")], dtype=int),
-            "left": np.array([b for b, n in names.items() if n.endswith("_l")], dtype=int)}
+def foot_sides(profile, model) -> np.ndarray:
+    """Every body's foot, as an index in SIDES (the profile's feet, by their names' _r/_l
+    suffix), -1 for a body of neither foot."""
+    side = np.full(model.nbody, -1)
+    for b in profile.feet:
+        name = model.body(b).name
+        if name.endswith(("_r", "_l")):
+            side[b] = SIDES.index("right" if name.endswith("_r") else "left")
+    return side
