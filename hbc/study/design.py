@@ -47,6 +47,13 @@ def condition_settings(study: dict, name: str | None) -> dict:
     return merged(study.get("settings"), own)
 
 
+def study_condition(study: dict, name: str) -> Condition:
+    """A condition of a study config, parsed; an `optimised` exoskeleton with the device's
+    settings (its tuned gains come only when its shards run)."""
+    exo = study.get("exoskeleton")
+    return Condition.from_spec(name, study["conditions"][name], exo.get("device", {}) if exo else None)
+
+
 def condition_duration(study: dict, name: str) -> float:
     """Simulated seconds of a condition's trials: its own `duration`, else the study's."""
     return float(study["conditions"][name].get("duration", study["duration"]))
@@ -142,11 +149,10 @@ def _check_conditions(study: dict, raw: dict) -> tuple[set, set]:
     xml = model_xml_path(raw, study.get("model_path"))
     contact_options(raw)
     timestep = mujoco.MjSpec.from_file(str(xml)).option.timestep  # parsed, not compiled
-    exo = study.get("exoskeleton")
     muscle_names, body_names = set(), set()
-    for name, spec in study["conditions"].items():
+    for name in study["conditions"]:
         check_step_multiples(effective_config(raw.get("settings"), condition_settings(study, name)), timestep)
-        condition = Condition.from_spec(name, spec, exo.get("device", {}) if exo else None)
+        condition = study_condition(study, name)
         muscle_names |= {(name, key) for key in condition.muscle_names(raw["muscles"])}
         if condition.push:
             duration = condition_duration(study, name)

@@ -17,7 +17,6 @@ from hbc.analysis.push_curve import curve_levels, with_push_curve
 from hbc.baselines.dynsyn import DynSynSettings
 from hbc.baselines.sac_settings import SacSettings
 from hbc.core.config import HbcConfig, effective_config
-from hbc.model.condition import Condition
 from hbc.records.manifest import DEFAULT_COMMAND, shard_key
 from hbc.records.tables import check_footers
 from hbc.study import job_resources as resources
@@ -28,6 +27,7 @@ from hbc.study.design import (
     quiet_conditions,
     reference_condition,
     shard_plan,
+    study_condition,
     trial_seed,
 )
 from hbc.study.registry import LEARNED
@@ -62,9 +62,7 @@ class StudyPlan:
         self.model_name = self.profile.get("name", config["model"])
         self.shards = {(s["condition"], s["shard"]): s for s in shard_plan(config)}
         self.conditions = list(config["conditions"])
-        device = (config.get("exoskeleton") or {}).get("device", {}) if config.get("exoskeleton") else None
-        self.parsed_conditions = {name: Condition.from_spec(name, spec, device)
-                                  for name, spec in config["conditions"].items()}
+        self.parsed_conditions = {name: study_condition(config, name) for name in config["conditions"]}
         self.analysis = config["analysis"]
         self.quiet = quiet_conditions(config)  # quiet-standing statistics leave pushed conditions out
         self.reference = reference_condition(config)  # the condition others are drawn against

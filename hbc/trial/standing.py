@@ -15,14 +15,15 @@ from hbc.trial.events import PLANTED_HEIGHT, slips_and_steps
 
 SETTLE_TIME = 1.0  # s
 
-# column -> the largest value a quiet trial may have (m, degrees, or a share's shortfall)
-QUIET_BOUNDS = {
+# column -> the largest value a quiet trial may have (m, degrees)
+BODY_BOUNDS = {
     "settled_foot_slip": 0.005,  # m: the largest slip of a planted heel or toe point
     "heel_distance_change": 0.01,  # m: the heel-to-heel distance off its start
     "pelvis_tilt_median_deg": 5.0,
     "pelvis_yaw_max_deg": 5.0,
-    **{f"{group}_median_deg": 5.0 for group in JOINT_GROUPS},
 }
+JOINT_BOUND_DEG = 5.0  # each joint group's median deviation from the natural posture
+QUIET_BOUNDS = {**BODY_BOUNDS, **{f"{group}_median_deg": JOINT_BOUND_DEG for group in JOINT_GROUPS}}
 HEELS_DOWN_SHARE = 0.99  # of the frames, at least
 COLUMNS = ("settled_foot_slip", "heel_distance_change", "pelvis_tilt_median_deg", "pelvis_tilt_max_deg",
            "pelvis_yaw_max_deg", *(f"{g}_{s}_deg" for g in JOINT_GROUPS for s in ("median", "max")),
@@ -77,8 +78,7 @@ def standing_measures(time, support_points, points_in_contact, pelvis_up, headin
 def is_quiet(measures: dict, groups=JOINT_GROUPS) -> bool:
     """Within every bound, for the joint groups the profile names; a measure missing (no frame
     after the first second) is no evidence of quiet."""
-    bounds = {k: v for k, v in QUIET_BOUNDS.items()
-              if not k.endswith("_median_deg") or k.removesuffix("_median_deg") in groups or k.startswith("pelvis")}
+    bounds = {**BODY_BOUNDS, **{f"{group}_median_deg": JOINT_BOUND_DEG for group in groups}}
     values = [measures.get(k) for k in bounds] + [measures.get("heels_down_share")]
     if any(v is None or not math.isfinite(v) for v in values):
         return False

@@ -58,9 +58,9 @@ def fall_measures(result, profile) -> dict:
            "first_touch_time": ev.first_touch_time, "onset_to_touch": None}
     if ev.first_touch_time is not None and ev.fall_onset_time is not None:
         row["onset_to_touch"] = ev.first_touch_time - ev.fall_onset_time
-    contact = dict.fromkeys(("contact_body", "contact_body_part", "contact_x", "contact_y", "contact_z",
-                             "contact_force", "contact_force_bw", "impact_velocity_z", "impact_speed",
-                             "contact_com_vz"))
+    contact = dict.fromkeys(("contact_body", "contact_body_part", "contact_site", "contact_site_fraction",
+                             "contact_x", "contact_y", "contact_z", "contact_force", "contact_force_bw",
+                             "impact_velocity_z", "impact_speed", "contact_com_vz"))
     if ev.contact_index is not None:
         k = ev.contact_index
         body, first = touches.body[k], touches.first[touches.body[k]]
@@ -70,11 +70,9 @@ def fall_measures(result, profile) -> dict:
             contact_force=touches.force[k], contact_force_bw=touches.force[k] / result.body_weight,
             impact_velocity_z=float(first.velocity[2]), impact_speed=float(np.linalg.norm(first.velocity)),
             contact_com_vz=float(touches.com_velocity[k][2]))
-    contact.update(contact_site=None, contact_site_fraction=None)
-    if ev.contact_index is not None:
+        frame = min(int(np.searchsorted(f.time, touches.time[k])), len(f.time) - 1)
         contact["contact_site"], contact["contact_site_fraction"] = contact_site(
-            touches.model, profile, touches.body[ev.contact_index], touches.pos[ev.contact_index],
-            f.qpos[min(int(np.searchsorted(f.time, touches.time[ev.contact_index])), len(f.time) - 1)])
+            touches.model, profile, body, touches.pos[k], f.qpos[frame])
     row.update(contact)
     for region in TOUCH_REGIONS:
         t = touches.first_touch_time([b for b, r in enumerate(profile.body_region) if r == region])
