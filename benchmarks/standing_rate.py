@@ -29,22 +29,23 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     from hbc.trial.setup import prepare
     from hbc.trial.standing import COLUMNS
 
-    if contact:  # the model's profile with other contact settings
-        raw = load_profile_file(profile_path or model)
-        raw["contact"] = {**(raw.get("contact") or {}), **{path[0]: value for path, value in map(parse_override, contact)}}
-        folder = tempfile.mkdtemp(prefix="hbc-contact-")
-        profile_path = os.path.join(folder, f"{raw['name']}.yaml")
-        with open(profile_path, "w") as fh:
-            yaml.safe_dump(raw, fh)
-    setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
-                    apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
-    cpu = time.process_time()
-    frames_out = None
-    if frames_dir:
-        tag = os.path.splitext(os.path.basename(profile_path))[0] if profile_path else "default"
-        frames_out = os.path.join(frames_dir, f"{model}-{tag}-seed{seed}.parquet")
-    row = run_seeds(setup, [seed], duration, frames_out=frames_out)[0]
-    cpu = time.process_time() - cpu
+    with tempfile.TemporaryDirectory(prefix="hbc-contact-") as folder:  # read again when the controller is built
+        if contact:  # the model's profile with other contact settings
+            raw = load_profile_file(profile_path or model)
+            raw["contact"] = {**(raw.get("contact") or {}),
+                              **{path[0]: value for path, value in map(parse_override, contact)}}
+            profile_path = os.path.join(folder, f"{raw['name']}.yaml")
+            with open(profile_path, "w") as fh:
+                yaml.safe_dump(raw, fh)
+        setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
+                        apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
+        cpu = time.process_time()
+        frames_out = None
+        if frames_dir:
+            tag = os.path.splitext(os.path.basename(profile_path))[0] if profile_path else "default"
+            frames_out = os.path.join(frames_dir, f"{model}-{tag}-seed{seed}.parquet")
+        row = run_seeds(setup, [seed], duration, frames_out=frames_out)[0]
+        cpu = time.process_time() - cpu
     out = {k: row[k] for k in ("model", "condition", "seed", "duration", "outcome", "standing_time", "fall_onset_time",
                                "contact_body_part", "foot_slip", "foot_step", "foot_steps", "foot_slide",
                                "stance_spread_change", *COLUMNS, "wall_time", "plans", "sim_steps", "config_hash")}
