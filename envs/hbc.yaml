@@ -1,21 +1,131 @@
-# Conda environment of every rule (snakemake --sdm conda). It matches pyproject.toml:
-# the simulation dependencies come from conda-forge where they are packaged, the
-# MyoFullBody model and hbc itself from pip (hbc from this repository).
+# Conda environment of every rule (snakemake --sdm conda), written by envs/conda_env.py from
+# envs/requirements.lock: do not edit, run envs/refresh-lock. The packages are the lock's, at
+# its versions, from pip; hbc itself from this repository. torch's CPU build comes from the
+# PyTorch index.
 channels:
   - conda-forge
   - nodefaults
 dependencies:
   - python=3.11
   - pip
-  - numpy>=2.0
-  - pyarrow>=15
-  - pyyaml>=6
-  - python-duckdb>=2.0
-  - polars>=2.0
-  - matplotlib-base>=3.8
-  - scipy>=1.10
-  - statsmodels>=0.14
   - pip:
+      - --extra-index-url https://download.pytorch.org/whl/cpu
+      - annotated-types==0.8.0
+      - argparse-dataclass==2.0.0
+      - attrs==26.1.0
+      - black==26.12.0
+      - botorch==0.18.1
+      - certifi==2026.10.19.post1
+      - charset-normalizer==3.5.3
+      - click==8.5.1
+      - cloudpickle==3.1.3
+      - conda-inject==1.3.2
+      - configargparse==1.10.2
+      - connection-pool==0.0.3
+      - contourpy==1.3.3
+      - cycler==0.12.1
+      - docutils==0.22.4
+      - dpath==2.2.0
+      - duckdb==2.0.1
+      - farama-notifications==0.0.6
+      - fastjsonschema==2.22.3
+      - filelock==4.6.2
+      - fonttools==4.69.1
+      - formulaic==1.2.2
+      - fsspec==2026.9.0
+      - gitdb==4.0.12
+      - gitpython==3.2.1
+      - glfw==2.11.1
+      - gpytorch==1.15.2
+      - greenlet==3.5.6
+      - gymnasium==1.4.0
+      - humanfriendly==10.1
+      - idna==3.22
+      - imageio-ffmpeg==0.8.2
+      - immutables==0.21
+      - iniconfig==2.3.1
+      - interface-meta==2.0.1
+      - jinja2==3.1.6
+      - joblib==1.6.0
+      - jsonschema==4.26.0
+      - jsonschema-specifications==2025.9.1
+      - jupyter-core==5.9.1
+      - kiwisolver==1.5.1
+      - kmedoids==0.5.5
+      - linear-operator==0.6.1
+      - markupsafe==3.0.4
+      - matplotlib==3.11.2
+      - mpmath==1.3.0
       - mujoco==4.0.1
+      - mujoco-core==4.0.1
+      - mujoco-studio==4.0.1
+      - mujoco-studio-wasm==4.0.1
+      - multipledispatch==1.0.0
       - musclemimic-models==1.0.6
+      - mypy-extensions==1.2.0
+      - narwhals==2.31.0
+      - nbformat==5.11.1
+      - networkx==3.6.1
+      - ninja==1.13.2
+      - numpy==2.4.6
+      - packaging==25.0
+      - pandas==3.1.2
+      - pathspec==1.1.1
+      - patsy==1.0.3
+      - pillow==13.0.0
+      - platformdirs==4.16.0
+      - pluggy==1.7.0
+      - polars==2.2.0
+      - polars-runtime-32==2.2.0
+      - psutil==7.2.2
+      - pulp==3.3.2
+      - pyarrow==26.0.1
+      - pydantic==2.14.4
+      - pydantic-core==2.50.5
+      - pygments==2.21.0
+      - pyopengl==4.0.0
+      - pyparsing==3.3.4
+      - pyre-extensions==0.0.32
+      - pytest==9.2.0
+      - python-dateutil==4.0.0
+      - pytokens==0.4.1
+      - pyyaml==6.0.5
+      - referencing==0.37.0
+      - requests==2.34.2
+      - rpds-py==2026.9.1
+      - scikit-learn==1.9.1
+      - scipy==1.17.1
+      - shfmt-py==4.2.0
+      - smart-open==7.7.1
+      - smmap==5.0.3
+      - snakefmt==2.1.0
+      - snakemake==9.27.2
+      - snakemake-executor-plugin-slurm==2.8.0
+      - snakemake-executor-plugin-slurm-jobstep==0.6.1
+      - snakemake-interface-common==1.23.0
+      - snakemake-interface-executor-plugins==9.4.0
+      - snakemake-interface-logger-plugins==2.1.0
+      - snakemake-interface-report-plugins==1.3.0
+      - snakemake-interface-scheduler-plugins==2.0.2
+      - snakemake-interface-storage-plugins==4.4.1
+      - sqlalchemy==2.0.59
+      - sqlmodel==0.0.37
+      - stable-baselines3==2.9.2
+      - statsmodels==0.15.0
+      - sympy==1.14.0
+      - tabulate==0.10.0
+      - tenacity==9.2.1
+      - threadpoolctl==3.8.0
+      - throttler==1.2.3
+      - torch==2.13.0+cpu
+      - traitlets==5.16.1
+      - typing-extensions==4.16.0
+      - typing-inspect==0.9.0
+      - typing-inspection==0.4.5
+      - tzdata==2026.6
+      - urllib3==2.8.1
+      - websockets==17.4
+      - wrapt==2.5.2
+      - yte==1.9.4
+      - setuptools==84.2.1
       - -e ..

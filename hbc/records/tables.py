@@ -6,11 +6,8 @@ from __future__ import annotations
 import glob
 import json
 import os
-import platform
 import socket
 import tempfile
-from functools import cache
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numpy as np
@@ -93,29 +90,6 @@ def rounded_mantissa(values, bits: int = MUSCLE_MANTISSA_BITS) -> np.ndarray:
     u = np.ascontiguousarray(values, dtype=np.float32).view(np.uint32)
     drop = 23 - bits
     return ((u + np.uint32(1 << (drop - 1))) & np.uint32((0xFFFFFFFF << drop) & 0xFFFFFFFF)).view(np.float32)
-
-
-def package_versions() -> dict[str, str]:
-    out = {}
-    for name in ("hbc", "mujoco", "numpy", "musclemimic-models", "pyarrow"):
-        try:
-            out[name] = version(name)
-        except PackageNotFoundError:
-            out[name] = "unknown"
-    return out
-
-
-@cache  # once a process, not once a trial
-def machine() -> dict[str, str]:
-    """The interpreter and the CPU a trial ran on: with the same versions, another machine may
-    round differently, and a pushed trial near its threshold then flips (docs/status.md)."""
-    cpu = platform.processor() or "unknown"
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
-    except OSError:
-        pass
-    return {"python": platform.python_version(), "cpu": f"{cpu} ({platform.machine()})"}
 
 
 def frames_path(out: str | os.PathLike) -> Path:

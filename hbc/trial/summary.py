@@ -11,7 +11,7 @@ from hbc.model.build import contact_record
 from hbc.model.condition import Condition
 from hbc.model.mujoco_tools import posed
 from hbc.model.profile import CLINICAL_REGION
-from hbc.records import tables
+from hbc.records import environment
 from hbc.trial.events import direction_class, fall_direction, fall_events, feet_slide, slips_and_steps
 from hbc.trial.standing import is_quiet, standing_measures
 
@@ -121,7 +121,7 @@ def summarise(result, setup, seed: int, duration: float) -> dict:
         "particles": p.particles, "iterations": p.iterations, "horizon": p.horizon,
         "execution": p.execution, "rollout_timestep": p.rollout_timestep,
         "config": json.dumps(config.to_dict(), sort_keys=True), "config_hash": config.digest(),
-        "versions": json.dumps({**tables.package_versions(), **tables.machine()}, sort_keys=True),
+        "versions": json.dumps(environment.versions(), sort_keys=True),
     }
 
 
