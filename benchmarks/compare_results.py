@@ -12,10 +12,17 @@ import argparse
 import sys
 from pathlib import Path
 
+import polars as pl
 import pyarrow.parquet as pq
 
 EXPECTED_COLUMNS = {"wall_time"}  # measured, not simulated
 EXPECTED_METADATA = {"hbc.record_id", "hbc.shard_key"}  # a fresh id per write; the code version
+
+
+def same_values(a, b) -> bool:
+    """Two columns hold the same values, NaN equal to NaN (a foot off the ground has no centre of
+    pressure: pyarrow's equals counts NaN unequal to itself)."""
+    return a.equals(b) or pl.from_arrow(a).equals(pl.from_arrow(b))
 
 
 def differences(before: Path, after: Path) -> dict[str, tuple[list[str], list[str]]]:
@@ -26,7 +33,7 @@ def differences(before: Path, after: Path) -> dict[str, tuple[list[str], list[st
         if not (after / rel).exists():
             continue
         a, b = pq.read_table(path), pq.read_table(after / rel)
-        columns = [c for c in a.column_names if c not in b.column_names or not a[c].equals(b[c])]
+        columns = [c for c in a.column_names if c not in b.column_names or not same_values(a[c], b[c])]
         columns += [c for c in b.column_names if c not in a.column_names]
         ma, mb = a.schema.metadata or {}, b.schema.metadata or {}
         meta = sorted(k.decode() for k in set(ma) | set(mb) if ma.get(k) != mb.get(k))

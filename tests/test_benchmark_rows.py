@@ -134,3 +134,17 @@ def test_learned_baselines_refuses_bad_settings_before_training(tmp_path, flag, 
     done = subprocess.run([sys.executable, str(script), flag, value, "--out", str(out)], capture_output=True, text=True)
     assert done.returncode == 2 and named in done.stderr.strip().splitlines()[-1]
     assert not out.parent.exists()
+
+
+def test_compare_results_counts_nan_equal_to_nan_and_a_changed_value_as_changed(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    from compare_results import differences
+
+    nan = float("nan")
+    for folder, cop, force in (("a", [0.1, nan], [700.0, 0.0]), ("b", [0.1, nan], [700.0, 0.0]), ("c", [0.1, nan], [700.5, 0.0])):
+        (tmp_path / folder).mkdir()
+        pq.write_table(pa.table({"right_cop_x": cop, "right_fz": force, "wall_time": [1.0, 2.0] if folder == "a" else [3.0, 4.0]}),
+                       tmp_path / folder / "shard-0.parquet")
+    assert differences(tmp_path / "a", tmp_path / "b") == {"shard-0.parquet": (["wall_time"], [])}
+    assert differences(tmp_path / "a", tmp_path / "c") == {"shard-0.parquet": (["right_fz", "wall_time"], [])}
