@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+import scipy.stats
 
 from hbc.analysis import push_curve
 from hbc.core.errors import ConfigError
@@ -63,6 +64,12 @@ def test_the_fit_finds_each_threshold_and_the_shift():
     # a device that changes nothing: the shift's interval holds 0
     same = {r["device"]: r for r in push_curve.fit_curves(_trials({"none": 18.0, "optimised": 18.0}, seed=1))}
     assert same["shift"]["ci_low"] < 0 < same["shift"]["ci_high"]
+    # a device that changes the slope, not the threshold: the terms' test finds it, the shift's own does not
+    steeper = _trials({"none": 18.0}, slope=0.3, seed=2) + _trials({"optimised": 18.0}, slope=1.2, seed=3)
+    tilted = {r["device"]: r for r in push_curve.fit_curves(steeper)}["shift"]
+    assert tilted["device_terms_p_value"] < 1e-4 and tilted["p_value"] > 0.01 and tilted["test"] == "Wald (delta method)"
+    z = tilted["threshold"] / ((tilted["ci_high"] - tilted["ci_low"]) / (2 * 1.959964))
+    assert tilted["p_value"] == pytest.approx(2 * scipy.stats.norm.sf(abs(z)), rel=1e-3)
     # the fitted curve is a half at the threshold
     assert push_curve.curve(rows["none"], [rows["none"]["threshold"]])[0] == pytest.approx(0.5)
 
@@ -147,6 +154,13 @@ def test_the_figure_draws_a_level_where_every_trial_stood():
     assert rates[0]["ci_high"] < rates[0]["rate"] == 1.0
     fig = figures.push_curves(rates, push_curve.fit_curves(rows))
     assert len(fig.axes) == 1
+
+
+def test_the_figure_names_the_test_of_each_p():
+    from hbc.analysis import figures
+    rows = _trials({"none": 18.0, "optimised": 22.0})
+    title = figures.push_curves(push_curve.level_rates(rows), push_curve.fit_curves(rows)).axes[0].get_title()
+    assert "threshold shift" in title and "Wald p = " in title and "likelihood-ratio p = " in title
 
 
 def test_glutei_pairs_by_seed_with_one_quiet_pair_per_seed():

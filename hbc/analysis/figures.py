@@ -262,7 +262,8 @@ def push_curves(rates: list[dict], fits: list[dict]):
         if shift and np.isfinite(shift[0]["threshold"]):
             s = shift[0]
             title += (f"\nthreshold shift {s['threshold']:+.1f} N·s [{s['ci_low']:+.1f}, {s['ci_high']:+.1f}], "
-                      f"p = {s['p_value']:.2g}" + (", common slope" if s.get("fit") == "common slope" else ""))
+                      f"Wald p = {s['p_value']:.2g}" + (", common slope" if s.get("fit") == "common slope" else "")
+                      + f"\ndevice terms (slope and shift): likelihood-ratio p = {s['device_terms_p_value']:.2g}")
         ax.set_title(title, fontsize=8)
         ax.set_xlabel("push impulse (N·s)")
         ax.set_ylim(-5, 105)

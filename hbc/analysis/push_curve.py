@@ -26,6 +26,7 @@ from hbc.analysis.claims import paired_difference
 from hbc.analysis.statistics import wilson
 from hbc.core.errors import ConfigError
 
+SHIFT_TEST = "Wald (delta method)"
 # no device; the tuned gains (results/exo/best_gains.json); the gains of the section's `exo:`
 DEVICES = {"none": "off", "optimised": "exo", "fixed": "fixed"}
 
@@ -105,8 +106,11 @@ def _threshold(params: np.ndarray, e: float) -> tuple[float, np.ndarray]:
 def fit_curves(trials: list[dict]) -> list[dict]:
     """Per direction (and over all directions pooled, "all"): the threshold impulse of each
     device with its 95 % interval, and the shift with − without with its interval and the
-    likelihood-ratio p-value of the device terms (b2 = b3 = 0). Rows: direction, device
-    ('none', the device, or 'shift'), threshold, ci_low, ci_high, p_value, slope, trials, fit
+    shift's own Wald p-value (`p_value`, the test its interval describes) beside the
+    likelihood-ratio p-value of the device terms (b2 = b3 = 0, `device_terms_p_value`: whether
+    the device changes the curve at all, its slope included). Rows: direction, device ('none',
+    the device, or 'shift'), threshold, ci_low, ci_high, p_value, test, device_terms_p_value,
+    slope, trials, fit
     (the model behind the row: "separate slopes"; "common slope", where one device's own slope
     has no finite fit; "one device"; "none", no finite fit), note."""
     import statsmodels.api as sm
@@ -146,7 +150,8 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             note = f"no logistic fit ({type(fit_error).__name__}): the levels do not span the threshold"
             for device in devices:
                 out.append({**base, "device": device, "threshold": math.nan, "ci_low": math.nan, "ci_high": math.nan,
-                            "p_value": math.nan, "slope": math.nan, "fit": "none", "note": note})
+                            "p_value": math.nan, "test": "", "device_terms_p_value": math.nan, "slope": math.nan,
+                            "fit": "none", "note": note})
             continue
         if not both:
             params, cov = np.r_[params, 0.0, 0.0], np.pad(cov, (0, 2))
@@ -157,19 +162,22 @@ def fit_curves(trials: list[dict]) -> list[dict]:
             se = float(np.sqrt(g @ cov @ g))
             thresholds[device] = (x, g)
             out.append({**base, "device": device, "threshold": float(x), "ci_low": float(x - Z95 * se),
-                        "ci_high": float(x + Z95 * se), "p_value": math.nan,
-                        "slope": float(params[1] + params[3] * e), "fit": fit, "note": note})
+                        "ci_high": float(x + Z95 * se), "p_value": math.nan, "test": "",
+                        "device_terms_p_value": math.nan, "slope": float(params[1] + params[3] * e), "fit": fit, "note": note})
         if both:
             (x0, g0), (x1, g1) = thresholds["none"], next(v for d, v in thresholds.items() if d != "none")
             g = g1 - g0
             se = float(np.sqrt(g @ cov @ g))
             reduced = sm.Logit(y, X[:, :2]).fit(disp=0, maxiter=200)
             device_terms = int(res.df_model) - 1
-            p = float(stats.chi2.sf(2 * (res.llf - reduced.llf), device_terms))
+            # two tests, two questions: the shift's own (Wald, on the delta-method se its interval
+            # uses) and whether the device changes the curve at all (its terms, mostly the slope)
+            shift_p = float(2 * stats.norm.sf(abs(x1 - x0) / se)) if se > 0 else math.nan
+            terms_p = float(stats.chi2.sf(2 * (res.llf - reduced.llf), device_terms))
             out.append({**base, "device": "shift", "threshold": float(x1 - x0), "ci_low": float(x1 - x0 - Z95 * se),
-                        "ci_high": float(x1 - x0 + Z95 * se), "p_value": p, "slope": math.nan, "fit": fit,
-                        "note": "with − without; likelihood-ratio test of the device terms"
-                                + ("; " + note if note else "")})
+                        "ci_high": float(x1 - x0 + Z95 * se), "p_value": shift_p, "test": SHIFT_TEST,
+                        "device_terms_p_value": terms_p, "slope": math.nan, "fit": fit,
+                        "note": "with − without" + ("; " + note if note else "")})
     return out
 
 

@@ -23,7 +23,7 @@ trials = [{**levels[r["condition"]], "seed": r["seed"], "stood": r["outcome"] in
 rates, fits = level_rates(trials), fit_curves(trials)
 write_dataframe(outputs.rates, pl.DataFrame(rates))
 write_dataframe(outputs.fits, pl.DataFrame(fits, schema_overrides={c: pl.Float64 for c in
-                                                           ("threshold", "ci_low", "ci_high", "p_value", "slope")}))
+                                                           ("threshold", "ci_low", "ci_high", "p_value", "device_terms_p_value", "slope")}))
 figures.save(figures.push_curves(rates, fits), outputs.png, outputs.pdf)
 
 groups = muscle_groups(file_metadata(inputs.muscles[0])["muscles"], load_profile_file(params.model)["muscles"],
