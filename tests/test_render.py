@@ -11,6 +11,8 @@ from PIL import Image
 
 from hbc.study.design import trial_seed
 
+from workflow_util import ROOT
+
 INJURED = f"myofullbody/injured/{trial_seed(1, 'healthy', 0)}"  # config/tiny.yaml: base seed 1, injured has the healthy seeds
 EXO_ON = f"myofullbody/exo_on/{trial_seed(1, 'push_test', 0)}"
 
@@ -71,3 +73,34 @@ def test_the_workflow_renders_its_pictures(study):
     for name in ("fall", "injured", "exo"):
         img = np.asarray(Image.open(study / f"results/figures/render_{name}.png").convert("RGB"), float)
         assert img.std() > 20, name
+    log = (study / "results/logs/renders.log").read_text()
+    assert "fall: " in log and "at the end" in log  # no tiny-study trial falls to the ground
+
+
+def test_the_fall_picture_shows_a_fall_at_its_contact_event():
+    """A 3 s trial that fell without touching the ground comes first by id; the pick passes it
+    over for a fall with a contact event, of the reference condition where one has it."""
+    import duckdb
+
+    from hbc.analysis.render import Trial, picked_view
+
+    con = duckdb.connect()
+    con.sql("CREATE TABLE trials (trial_id VARCHAR, outcome VARCHAR, condition VARCHAR, contact_time DOUBLE)")
+    rows = [("a/curve/1", "fell", "curve", None), ("b/healthy/2", "stood", "healthy", None),
+            ("c/pushed/3", "fell", "pushed", 2.4), ("d/healthy/4", "fell", "healthy", 1.7)]
+    con.executemany("INSERT INTO trials VALUES (?, ?, ?, ?)", rows)
+    sql = (ROOT / "workflow/sql/render_fall.sql").read_text()
+    assert con.sql(sql, params={"ref": "healthy"}).fetchall()[0][0] == "d/healthy/4"
+    assert con.sql(sql, params={"ref": "curve"}).fetchall()[0][0] == "c/pushed/3"
+    con.sql("UPDATE trials SET contact_time = NULL")
+    assert con.sql(sql, params={"ref": "healthy"}).fetchall()[0][0] == "d/healthy/4"  # a fall, said to lack its contact
+
+    pick = {"at": "contact_time", "without": "no fall reached a contact event"}
+    blank = dict(time=np.zeros(1), qpos=np.zeros((1, 1)), com=np.zeros((1, 3)), support_points=np.zeros((1, 0, 3)),
+                 in_contact=np.zeros((1, 0), bool))
+    fell = Trial(row={"trial_id": "d", "outcome": "fell", "contact_time": 1.7}, **blank)
+    view, at = picked_view(fell, pick)
+    assert at == 1.7 and "no fall" not in view.label
+    untouched = Trial(row={"trial_id": "a", "outcome": "fell", "contact_time": None}, **blank)
+    view, at = picked_view(untouched, pick)
+    assert at is None and view.label.endswith("no fall reached a contact event")

@@ -14,7 +14,7 @@ import shlex
 import sys
 import time
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 if "mujoco" not in sys.modules:  # MuJoCo picks its OpenGL backend when first imported
@@ -62,6 +62,17 @@ def view_of(trial: "Trial", muscles: str = "none", **size) -> View:
     return View(muscles="highlighted" if muscles == "changed" else muscles, highlight=changed,
                 exo=bool(trial.changes.get("exo")), label=f"{trial.row['trial_id']}: {trial.row['outcome']}",
                 marks=event_marks(trial.row), **size)
+
+
+def picked_view(trial: "Trial", pick: dict) -> tuple[View, float | None]:
+    """A workflow render's view and time (rule renders): at the trial's `pick["at"]` column, or
+    its last frame; where the trial lacks that time, the view says so (`pick["without"]`)."""
+    changed = pick.get("muscles") and trial.changes.get("muscle_force_scale")
+    view = view_of(trial, "all" if changed else "none")
+    at = trial.row.get(pick["at"]) if pick.get("at") else None
+    if pick.get("at") and at is None and pick.get("without"):
+        view = replace(view, label=f"{view.label}\n{pick['without']}")
+    return view, at
 
 
 @dataclass

@@ -198,9 +198,11 @@ class StudyPlan:
     # --- renders --------------------------------------------------------------------------
     def _render_picks(self) -> dict:
         """Which trial each rendered picture shows (a query over the `trials` view, in
-        workflow/sql/), its parameters, and the time shown (a column of the trial, or the end)."""
+        workflow/sql/), its parameters, and the time shown (a column of the trial, or the end; where
+        the picked trial has no such time, its last frame, with the pick's `without` written on it)."""
         conditions = self.parsed_conditions
-        picks = {"fall": {"sql": "render_fall.sql", "params": {"ref": self.reference}, "at": "contact_time"}}
+        picks = {"fall": {"sql": "render_fall.sql", "params": {"ref": self.reference}, "at": "contact_time",
+                          "without": "no fall of this study reached a contact event: its last frame"}}
         changed = [c for c, condition in conditions.items() if condition.muscle_force_scale]
         if changed:
             picks["injured"] = {"sql": "render_condition.sql", "params": {"c": changed[0]}, "muscles": True,

@@ -7,7 +7,7 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before MuJoCo is first imported
 
-from hbc.analysis.render import load_trial_from, render, view_of
+from hbc.analysis.render import load_trial_from, picked_view, render
 from hbc.model.build import build
 from hbc.records.database import connect
 from hbc.study.workflow_script import job_of
@@ -18,9 +18,7 @@ con = connect(inputs.trials, inputs.frames)
 for name, pick in params.picks.items():
     trial = load_trial_from(con, Path(pick["sql"]).read_text(), pick["params"])
     model, profile, _ = build(trial.row["model"], params.model_path)
-    changed = pick.get("muscles") and trial.changes.get("muscle_force_scale")
-    view = view_of(trial, "all" if changed else "none")
-    at = trial.row.get(pick["at"]) if pick.get("at") else None
+    view, at = picked_view(trial, pick)
     render(trial, model, profile, outputs[name], view, at=at, log=sys.stderr)
     print(f"{name}: {trial.row['trial_id']} at {at if at is not None else 'the end'} -> {outputs[name]}",
           file=sys.stderr)
