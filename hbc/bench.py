@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import os
 import resource
+import tempfile
 import time
 
 import mujoco
 import numpy as np
 
 from hbc.core.config import apply_overrides
+from hbc.model.build import contact_record, profile_source
+from hbc.model.profile import contact_variant
 from hbc.model.start import seeded_start
 from hbc.study import registry
 from hbc.study.runner import run_seed
@@ -53,13 +56,16 @@ def measure(model_name: str, values: dict | None = None, model_path=None, profil
         "trial_sim_s": sim, "trial_wall_s": wall, "trial_cpu_s": cpu,
         "sim_s_per_cpu_core_s": sim / cpu, "sim_s_per_wall_core_s": sim / (wall * threads),
         "peak_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-        "trial_diverged": result.diverged,
+        "trial_diverged": result.diverged, "contact": contact_record(model),
     }
 
 
 def _report(r: dict, label: str) -> None:
     print(f"{label}model {r['model']}: {r['particles']} particles x {r['rollout_steps']} steps of "
           f"{r['rollout_timestep'] * 1000:.1f} ms, {r['threads']} threads on {r['cpus']} CPUs")
+    c = r["contact"]
+    print(f"contact                  {c['cone']} cone, impratio {c['impratio']:g}, noslip {c['noslip_iterations']}, "
+          f"condim {', '.join(map(str, c['condim']))}")
     print(f"raw batched stepping     {r['raw_steps_per_s']:10.0f} steps/s   (the rollout's controls replayed)")
     print(f"rollouts (ctrl + cost)   {r['rollout_steps_per_s']:10.0f} steps/s   ratio {r['rollout_ratio']:.3f}")
     print(f"healthy trial            {r['trial_sim_s']:.2f} sim s in {r['trial_wall_s']:.1f} s wall, "
@@ -68,15 +74,31 @@ def _report(r: dict, label: str) -> None:
     print(f"peak resident memory     {r['peak_rss_mib']:10.0f} MiB")
 
 
-def run_bench(model_name, values=None, model_path=None, profile_path=None, duration=5.0, seed=0, against=None):
+def _contact_text(contact) -> str:
+    return contact if isinstance(contact, str) else " ".join(f"{k}={v}" for k, v in contact.items())
+
+
+def run_bench(model_name, values=None, model_path=None, profile_path=None, duration=5.0, seed=0, against=None,
+              contact=None, against_contact=None):
     """against: KEY=VALUE settings of a second configuration (the old defaults, say), measured
-    in the same run, first, and compared."""
+    in the same run, first, and compared. contact: the profile's contact settings changed for
+    these settings ({key: value}); against_contact: for the second configuration ({key:
+    value}, or "none": the contact as the model file loads)."""
     base = None
-    if against:
-        base = measure(model_name, apply_overrides(values or {}, against), model_path, profile_path, duration, seed)
-        _report(base, f"against ({' '.join(against)}): ")
-    r = measure(model_name, values, model_path, profile_path, duration, seed)
-    _report(r, "these settings: " if against else "")
+    with tempfile.TemporaryDirectory(prefix="hbc-bench-") as folder:  # the profiles are read again when built
+        profile = profile_source(model_name, profile_path)
+        these = str(contact_variant(profile, contact, folder)) if contact else profile_path
+        if against or against_contact:
+            other = profile_path
+            if against_contact:
+                os.mkdir(os.path.join(folder, "against"))
+                other = str(contact_variant(profile, None if against_contact == "none" else against_contact,
+                                            os.path.join(folder, "against")))
+            base = measure(model_name, apply_overrides(values or {}, against or []), model_path, other, duration, seed)
+            what = [*(against or []), *([f"contact {_contact_text(against_contact)}"] if against_contact else [])]
+            _report(base, f"against ({' '.join(what)}): ")
+        r = measure(model_name, values, model_path, these, duration, seed)
+        _report(r, "these settings: " if base is not None else "")
     if base is not None:
         print(f"speed-up                 {r['sim_s_per_cpu_core_s'] / base['sim_s_per_cpu_core_s']:.2f}x sim s per "
               f"CPU-core-s, {r['rollout_steps_per_s'] / base['rollout_steps_per_s']:.2f}x rollout steps/s")

@@ -13,8 +13,8 @@ import sys
 if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
     os.environ.setdefault("MUJOCO_GL", "egl")
 
-from hbc.core.config import apply_overrides, config_from_dict, read_yaml  # noqa: E402
-from hbc.core.errors import HbcError  # noqa: E402
+from hbc.core.config import apply_overrides, config_from_dict, parse_override, read_yaml  # noqa: E402
+from hbc.core.errors import ConfigError, HbcError  # noqa: E402
 from hbc.core.limits import QUERY_MEMORY_MB, QUERY_TIMEOUT, check_range  # noqa: E402
 from hbc.study.registry import CONTROLLERS  # noqa: E402
 
@@ -55,6 +55,12 @@ def parser() -> argparse.ArgumentParser:
     b.add_argument("--against", action="append", metavar="KEY=VALUE",
                    help="a setting of a second configuration measured first in the same run and compared "
                         "(e.g. the old defaults: planner.rollout_arms=moving)")
+    b.add_argument("--contact", action="append", metavar="KEY=VALUE",
+                   help="the profile's contact settings changed for these settings (e.g. cone=elliptic, "
+                        "impratio=100, feet_condim=4)")
+    b.add_argument("--against-contact", action="append", metavar="KEY=VALUE",
+                   help="the profile's contact settings of the second configuration, measured first in the "
+                        "same run; 'none': the contact as the model file loads")
     q = sub.add_parser("query", help="run SQL on the study's views trials, frames, events; print a table")
     q.add_argument("sql", help='e.g. "SELECT condition, avg(fall_duration) FROM events GROUP BY ALL"')
     q.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
@@ -166,6 +172,25 @@ class _DeferredInterrupt:
         return self.requested
 
 
+def _contact_changes(args, given: list[str] | None, flag: str) -> dict | None:
+    """--contact KEY=VALUE pairs as {key: value}, checked as the profile's contact section
+    would be (before any compute)."""
+    if not given:
+        return None
+    from hbc.model.build import contact_options, profile_source
+    from hbc.model.profile import load_profile_file
+
+    changes = {}
+    for item in given:
+        path, value = parse_override(item)
+        if len(path) != 1:
+            raise ConfigError(f"{flag} {item}: expected KEY=VALUE with one of the contact keys")
+        changes[path[0]] = value
+    raw = load_profile_file(profile_source(args.model, args.profile))
+    contact_options({**raw, "contact": {**(raw.get("contact") or {}), **changes}})
+    return changes
+
+
 def main(argv=None) -> int:
     args = parser().parse_args(argv)
     try:
@@ -191,7 +216,11 @@ def main(argv=None) -> int:
 
             if args.against:
                 config_from_dict(apply_overrides(values, args.against))
-            run_bench(args.model, values, args.model_path, args.profile, args.duration, args.seed, args.against)
+            contact = _contact_changes(args, args.contact, "--contact")
+            against_contact = ("none" if args.against_contact == ["none"]
+                               else _contact_changes(args, args.against_contact, "--against-contact"))
+            run_bench(args.model, values, args.model_path, args.profile, args.duration, args.seed, args.against,
+                      contact, against_contact)
     except HbcError as e:
         print(f"hbc: error: {e}", file=sys.stderr)
         return 2

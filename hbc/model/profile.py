@@ -16,6 +16,7 @@ from typing import Any
 
 import mujoco
 import numpy as np
+import yaml
 
 from hbc.core.config import config_from_dict, read_yaml
 from hbc.core.errors import ConfigError, ProfileError
@@ -60,6 +61,20 @@ def load_profile_file(name_or_path: str | Path) -> dict[str, Any]:
         if key not in raw:
             raise ProfileError(f"{where}: missing key {key!r}")
     return raw
+
+
+def contact_variant(name_or_path: str | Path, changes: dict | None, folder: str | Path) -> Path:
+    """The profile written into `folder` with its `contact:` settings updated by `changes`, or
+    without the section (changes None: the contact as the model file loads), for a measurement
+    of one contact against another. The copy keeps the profile's name."""
+    raw = load_profile_file(name_or_path)
+    if changes is None:
+        raw.pop("contact", None)
+    else:
+        raw["contact"] = {**(raw.get("contact") or {}), **changes}
+    path = Path(folder) / f"{raw['name']}.yaml"
+    path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    return path
 
 
 @dataclass(frozen=True)
