@@ -9,7 +9,7 @@ push (forward, where the body faces, at --time for --push-duration s). Per trial
 outcome and standing time, from the recorded frames between the push and the fall onset (or
 the trial's end): the device's mean and largest |torque| and the share of frames with a
 side's torque at its limit. One row per trial is appended to --out as it finishes; each
-trial runs in its own process with one rollout thread (docs/status.md, "Why the device does
+trial runs in its own process with one rollout thread (docs/experiments/pushes-and-device.md, "Why the device does
 not help").
 """
 

@@ -6,7 +6,7 @@ python benchmarks/mppi_weights.py --seed 109 --duration 3 --set planner.temperat
 With a temperature far below the cost gaps between the top-k samples, the update moves μ onto
 the best sample (weight near 1): a greedy jump of one sampling spread in every planned joint,
 also in the directions the cost hardly sees, so μ walks there from plan to plan
-(docs/status.md, "Standing to 60 s: the planner's temperature").
+(docs/experiments/long-standing.md, "Standing to 60 s: the planner's temperature").
 """
 
 import argparse

@@ -6,7 +6,7 @@ Each argument is a trial summary (NAME.parquet) with its frames beside it (NAME.
 Per trial, up to its fall onset (or its end): the pelvis's yaw from the start, each foot's
 heading (heel to toe) change, the hip rotations off the natural posture, the stance (distance
 between the first heel point of each side), the first time each passes a bound, and the share
-of frames with a heel off the ground (docs/status.md, "Standing to 60 s").
+of frames with a heel off the ground (docs/experiments/long-standing.md, "Standing to 60 s").
 """
 
 import argparse

@@ -1,4 +1,4 @@
-# The paper's injury findings on the paper's model (issue 17): 20 healthy trials and, on the
+# The paper's injury findings on the paper's model: 20 healthy trials and, on the
 # same 20 seeds, the left rectus femoris at 0.1 of its force capacity (the default injury),
 # each injured trial paired with the healthy trial of its seed. A 5 s MS-Human-700 trial
 # takes about 250 CPU seconds here (24 particles, 2 ms rollouts, welded arms), so about 170
@@ -11,9 +11,9 @@ base_seed: 2026
 duration: 5.0
 trials_per_shard: 2
 threads_per_trial: 1
-# as measured (docs/status.md): the profile's defaults before it moved to a 0.6 s horizon with a
+# as measured (docs/experiments/claims.md): the profile's defaults before it moved to a 0.6 s horizon with a
 # terminal term, 0.12 s execution and λ = 3 and took the heading and stance terms; drop these
-# to run at today's defaults
+# to run at the profile's defaults
 settings:
   planner: {horizon: 0.8, terminal_time: 0.0, execution: 0.1, temperature: 0.1}
   cost: {heading: 0, stance: 0}

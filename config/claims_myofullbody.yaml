@@ -1,4 +1,4 @@
-# The paper's injury findings at an n that can say something (issue 17): 40 healthy trials
+# The paper's injury findings at an n that can say something: 40 healthy trials
 # and, on the same 40 seeds, the left rectus femoris at 0.3 (the default study's injury) and
 # at 0.1 of its force capacity (the mildest factor that bound in config/injury_dose.yaml),
 # each paired with the healthy trial of its seed. About 110 CPU-minutes on MyoFullBody.

@@ -27,7 +27,7 @@ conditions:
     # never saturated (0 of 40 trials), × 0.1 did in 22 of 40 (5.7 % of controlled steps on
     # average, up to 40 %), so × 0.1 is the mildest factor measured that is an injury at all.
     # Neither changed the balance region, the lean or the right RF force measurably at
-    # 29-30 pairs (docs/status.md)
+    # 29-30 pairs (docs/experiments/injury.md)
     muscle_force_scale: {rectus_femoris.left: 0.1}
   pushed:
     # healthy, pushed at the pelvis three times in seeded horizontal directions, so that
@@ -53,7 +53,7 @@ conditions:
 # 18, 23 and 28 N.s, without and with the tuned device, the same 10 seeds at every level and
 # for both devices, 3 s trials: 60 trials, about 12 minutes of two cores. The levels straddle
 # the thresholds measured at these defaults on 20 seeds (20.5 N.s without the device, 21.6
-# with it; config/push_curve_myofullbody_defaults.yaml, docs/status.md). On those seeds'
+# with it; config/push_curve_myofullbody_defaults.yaml, docs/experiments/pushes-and-device.md). On those seeds'
 # first 10 this design places the threshold within ±1.8 N.s and the shift within ±2.5 N.s, so
 # it can resolve a shift of about 3.5 N.s (80 % power), not the +1.1 N.s measured at 20 seeds.
 push_curve:
@@ -70,7 +70,7 @@ push_curve:
 # The hip exoskeleton (torque motors at both hip-flexion joints, hbc/model/device.py), the search
 # box of its gains and their tuning: objective = −cumulative balance cost, the mean over
 # `trials` seeded trials (the same seeds for every candidate). Measured (benchmarks/
-# tuning_noise.py, docs/status.md): 5 trials separate the tuned gains from zero torque with a
+# tuning_noise.py, docs/experiments/pushes-and-device.md): 5 trials separate the tuned gains from zero torque with a
 # signal-to-noise of about 1.2 an evaluation (1.5 with `objective: standing_time`, a
 # difference 30 seeds do not resolve). A paired test at 80 % power would need about 40
 # (standing time) to 65 (cost) trials an evaluation: a cluster tuning can afford that, this
@@ -103,10 +103,10 @@ exoskeleton:
 # body_touch`; `unhealthy` ends it at the CoM leaving the feet, measured and not better, also
 # with a bonus of 100 over 8 training seeds). One gradient step a decision (`sac.train_freq`,
 # `sac.gradient_steps`: 1, 1); DynSyn's 4 per 80 trains 3x faster and, at this budget, stood
-# longer on 7 and 6 of 8 training seeds, not resolved (docs/status.md, session 37). DynSyn's
+# longer on 7 and 6 of 8 training seeds, not resolved (docs/experiments/learned-baselines.md, "Arm C"). DynSyn's
 # whole configuration (with its learning-rate schedule, networks and observation normalisation)
 # stood longer than this for SAC on 7 of 8 (p = 0.016) but not for DynSyn (6 of 8, p = 0.086;
-# session 38), so the defaults stay.
+# learned-baselines.md, "Arm D"), so the defaults stay.
 baselines:
   controllers: [hbc, posture, passive, sac, dynsyn]
   trials: 2

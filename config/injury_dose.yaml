@@ -1,4 +1,4 @@
-# Dose-response of the left rectus femoris injury (issue 16): the force capacity factor, and
+# Dose-response of the left rectus femoris injury: the force capacity factor, and
 # whether the low-level controller knows of it (inverts the weakened muscle) or not (inverts
 # the healthy one, so the body under-delivers and the planner must make up for it). Every
 # condition has the healthy trials' seeds, so each weakened trial is paired with a healthy one.

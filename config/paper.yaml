@@ -37,7 +37,7 @@ conditions:
 # every level and both devices share: 1,200 trials. The levels span the forward thresholds
 # measured so far: on MS-Human-700 between 15 and 25 N.s (5 seeds, config/
 # push_curve_ms-human-700.yaml), on MyoFullBody 20.5 N.s forward and 24.9 N.s to the left
-# (20 seeds; docs/status.md). 40 seeds a level is about what a shift of 2 N.s needs.
+# (20 seeds; docs/experiments/pushes-and-device.md). 40 seeds a level is about what a shift of 2 N.s needs.
 push_curve:
   levels:
     - {force: 40.0, duration: 0.2}
@@ -54,7 +54,7 @@ exoskeleton:
   device: {torque_limit: 60.0, kd_t: 20.0, tilt_sigma: 0.03, tilt_range: 0.3}
   bounds: {kp_e: [0.0, 200.0], kd_e: [0.0, 20.0], kp_t: [0.0, 400.0], w: [0.0, 1.0]}
   # Tuning that can tell devices apart: 40 trials an evaluation, scored by their mean standing
-  # time. Measured on MyoFullBody (benchmarks/tuning_noise.py, docs/status.md): the tuned
+  # time. Measured on MyoFullBody (benchmarks/tuning_noise.py, docs/experiments/pushes-and-device.md): the tuned
   # gains against zero torque give a signal-to-noise of 1.5 per 5-trial evaluation with the
   # standing time, 1.2 with the cost; a paired test at 80 % power needs about 40 trials with
   # the standing time and 65 with the cost. The standing time's edge (1.31× per trial,
@@ -81,10 +81,10 @@ baselines:
   duration: 60.0
   # DynSyn's update ratio (4 gradient steps per 80 decisions, its public full-body
   # configuration; the paper trained with DynSyn's code): about 13 ms a decision here
-  # instead of 50 at stable-baselines3's 1 a decision (docs/status.md, session 37). The rest of
+  # instead of 50 at stable-baselines3's 1 a decision (docs/experiments/learned-baselines.md, "Arm C"). The rest of
   # that configuration (learning rate 1e-3 falling linearly, [512, 300] networks, normalised
   # observations: sac.learning_rate, learning_rate_schedule, net_arch, normalize_observations)
-  # stood no measurably longer than the ratio alone over 8 training seeds (session 38), so it
+  # stood no measurably longer than the ratio alone over 8 training seeds (learned-baselines.md, "Arm D"), so it
   # stays at stable-baselines3's defaults
   sac: {timesteps: 1000000, episode_seconds: 10.0, learning_starts: 10000, seed: 0,  # DynSyn's budget too
         train_freq: 80, gradient_steps: 4}

@@ -1,4 +1,4 @@
-# The exoskeleton on MS-Human-700, the paper's model (issue 18): two levels of the forward
+# The exoskeleton on MS-Human-700, the paper's model: two levels of the forward
 # push-recovery curve, 15 and 25 N.s (75 and 125 N for 0.2 s at the pelvis at 1 s, either
 # side of MyoFullBody's threshold at its defaults), without and with the hip exoskeleton at
 # the gains tuned on MyoFullBody (the default study's; MS-Human-700 has no tuning of its own
@@ -13,9 +13,9 @@ base_seed: 2026
 duration: 3.0
 trials_per_shard: 1
 threads_per_trial: 1
-# as measured (docs/status.md): the profile's defaults before it moved to a 0.6 s horizon with a
+# as measured (docs/experiments/pushes-and-device.md): the profile's defaults before it moved to a 0.6 s horizon with a
 # terminal term, 0.12 s execution and λ = 3 and took the heading and stance terms; drop these
-# to run at today's defaults
+# to run at the profile's defaults
 settings:
   planner: {horizon: 0.8, terminal_time: 0.0, execution: 0.1, temperature: 0.1}
   cost: {heading: 0, stance: 0}

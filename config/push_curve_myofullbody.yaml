@@ -1,4 +1,4 @@
-# A measured push-recovery curve on MyoFullBody (issue 18): one 0.2 s push at the pelvis at
+# A measured push-recovery curve on MyoFullBody: one 0.2 s push at the pelvis at
 # 1 s, forward (the body's own forward), at four forces, without and with the exoskeleton at
 # the gains the default study's tuning found (results/exo/best_gains.json of the default
 # study run on 2026-12-14), the same 20 seeds at every level and for both devices: 160 trials
@@ -11,9 +11,10 @@ base_seed: 2026
 duration: 3.0
 trials_per_shard: 2
 threads_per_trial: 1
-# as measured (docs/status.md): before MyoFullBody's profile moved to a 0.6 s horizon with a
+# as measured (docs/experiments/pushes-and-device.md, "A measured push-recovery curve"): before
+# MyoFullBody's profile moved to a 0.6 s horizon with a
 # terminal term, its heading and stance terms and λ = 1; drop these to run the curve at
-# today's defaults
+# the profile's defaults
 settings:
   planner: {horizon: 0.8, terminal_time: 0.0, temperature: 0.1}
   cost: {heading: 0, stance: 0}

@@ -1,9 +1,9 @@
-# The push-recovery curve backward at higher levels (issue 18), beside
+# The push-recovery curve backward at higher levels, beside
 # config/push_curve_myofullbody_sides.yaml, whose backward pushes of 5-20 N.s felled almost
 # nobody: the same device, gains, planner settings and first 10 seeds, one 0.2 s push at the
 # pelvis at 1 s at 120-240 N (24-48 N.s). 80 trials of 3 s, 35 minutes of two cores.
 # snakemake --cores 2 --config study=config/push_curve_myofullbody_backward.yaml -- results/tables/push_curve.csv
-# Measured (docs/status.md): threshold 26.2 N.s [23.3, 29.1] without the device, shift
+# Measured (docs/experiments/pushes-and-device.md): threshold 26.2 N.s [23.3, 29.1] without the device, shift
 # +0.7 N.s [-3.7, +5.1] with it (p = 0.85); paired by seed it saved 4 trials and lost 3.
 model: myofullbody
 model_path: null

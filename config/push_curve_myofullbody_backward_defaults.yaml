@@ -1,4 +1,4 @@
-# The push-recovery curve backward at today's MyoFullBody defaults (issue 18), beside the
+# The push-recovery curve backward at MyoFullBody's defaults of 2026-12-18, beside the
 # forward and left ones (config/push_curve_myofullbody_defaults.yaml, _left_defaults.yaml): the
 # profile's planner and cost terms, the same device, gains, seed key and base seed, 20 seeds,
 # one 0.2 s push at the pelvis at 1 s at three forces from 110 to 170 N (22 to 34 N.s, around

@@ -1,4 +1,4 @@
-# The forward push-recovery curve at today's MyoFullBody defaults (issue 18): the profile's
+# The forward push-recovery curve at MyoFullBody's defaults of 2026-12-18: the profile's
 # planner (0.6 s horizon + 0.2 s terminal term, λ = 3) and its heading and stance terms,
 # where config/push_curve_myofullbody.yaml pinned the settings it was measured under. The
 # same device and gains (the default study's tuning found them again at these defaults), the

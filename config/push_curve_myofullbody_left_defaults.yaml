@@ -1,4 +1,4 @@
-# The push-recovery curve to the body's left at today's MyoFullBody defaults (issue 18), beside
+# The push-recovery curve to the body's left at MyoFullBody's defaults of 2026-12-18, beside
 # the forward one of config/push_curve_myofullbody_defaults.yaml: the profile's planner and
 # cost terms, the same device, gains, seed key and base seed, 20 seeds, one 0.2 s push at the
 # pelvis at 1 s at three forces from 75 to 125 N (15 to 25 N.s, around the 20 N.s that the

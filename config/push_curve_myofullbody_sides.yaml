@@ -1,11 +1,11 @@
-# The push-recovery curve backward and sideways (to the body's left) on MyoFullBody (issue 18),
+# The push-recovery curve backward and sideways (to the body's left) on MyoFullBody,
 # beside the forward one of config/push_curve_myofullbody.yaml: the same device and gains, the
 # same planner settings, its first 10 seeds (the seed key and base seed are the same), one
 # 0.2 s push at the pelvis at 1 s at four forces from 25 to 100 N (5 to 20 N.s), chosen lower
 # than the forward levels on a guess (the CoM nearer the heels than the toes) that the
 # backward trials disproved: 160 trials of 3 s, about 50 minutes of two cores.
 # snakemake --cores 2 --config study=config/push_curve_myofullbody_sides.yaml -- results/tables/push_curve.csv
-# Measured (docs/status.md): backward, 38 and 39 of 40 stood, below the threshold (no fit);
+# Measured (docs/experiments/pushes-and-device.md): backward, 38 and 39 of 40 stood, below the threshold (no fit);
 # left, threshold 20.2 N.s without the device, shift +4.1 N.s [-8.0, +16.3] with it.
 model: myofullbody
 model_path: null

@@ -46,7 +46,7 @@ class SacSettings:
     seed: int = 0
     # per decision while the episode lasts; above almost every standing step's cost: in the
     # 40-pair study's 100 standing MyoFullBody trials under HBC the cost of a frame after 0.5 s
-    # was 10.7-12.0 (median), 19.4-22.3 (99th percentile), at most 34.2 (docs/status.md), and a
+    # was 10.7-12.0 (median), 19.4-22.3 (99th percentile), at most 34.2 (docs/experiments/learned-baselines.md), and a
     # falling body's rises past 50 within 0.3 s
     alive_bonus: float = 30.0
     # how an action in [−1, 1] becomes a muscle control: `sigmoid`, u = 1 / (1 + exp(−5 (a −
@@ -54,7 +54,7 @@ class SacSettings:
     # (a + 1) / 2, so an untrained policy (a ≈ 0) drives every muscle at half activation. At the
     # default study's budget, on 20 seeds, sigmoid made DynSyn stand 0.58 s (median) instead of
     # 0.11 s (groups built before the root-hold fix; 0.23 s after it) and left SAC at 0.06-0.07 s
-    # (docs/status.md)
+    # (docs/experiments/learned-baselines.md)
     action_map: str = "sigmoid"
     # when an episode ends besides its time limit: `body_touch`, at a body other than the feet
     # touching the ground or the CoM sinking below half its start height; `unhealthy`, also
@@ -63,10 +63,10 @@ class SacSettings:
     # Humanoid ends an episode when its torso leaves healthy_z_range, so that a fall's costly
     # stretch (a collapsing body's cost passes the bonus at about 0.96 of its start height)
     # does not make the shortest episode the best paid. Measured with the paper config's
-    # settings, one training each (docs/status.md, "the learned baselines' episode end"):
+    # settings, one training each (docs/experiments/learned-baselines.md, "the learned baselines' episode end"):
     # `unhealthy` stood SAC shorter at 20,000 and 50,000 decisions and DynSyn shorter at
     # 20,000, longer at 50,000; with a bonus of 100 at the default budget, over 8 training
-    # seeds, neither agent measurably longer (docs/status.md, "The two episode ends"). So the
+    # seeds, neither agent measurably longer (docs/experiments/learned-baselines.md, "The two episode ends"). So the
     # default stays
     episode_end: str = "body_touch"
     # of the start CoM height; HBC's MyoFullBody trials that stood their pushes kept 0.975 or

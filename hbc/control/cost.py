@@ -2,7 +2,7 @@
 over simulations (leading axis), and four terms the paper does not have, off by default
 (both shipped profiles set the heading and the stance term): w_heading·|pelvis yaw from the
 start's facing|, w_qvel·|q̇| over the same joints as C_I, w_stance·|distance between the feet
-− the natural posture's| (docs/status.md, "Standing to 60 s: heading and stance terms"), and
+− the natural posture's| (docs/experiments/long-standing.md, "Standing to 60 s: heading and stance terms"), and
 w_travel·(mean horizontal travel of the support points since the rollout began), which only
 a rollout has (0 for a recorded frame; "the planner's temperature")."""
 

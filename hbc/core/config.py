@@ -64,7 +64,7 @@ class PlannerConfig:
     replan_max_interval: float = 0.3  # s
     # "welded": the rollouts step the model with its arms and hands fixed at the natural
     # posture (hbc/control/rollout_model.py; on MyoFullBody 1.9x the simulated seconds per CPU second,
-    # 19 of 20 seeds standing against 18 of 20, docs/status.md); "moving": the trial's model
+    # 19 of 20 seeds standing against 18 of 20, docs/experiments/performance-and-scale.md); "moving": the trial's model
     rollout_arms: str = "welded"
     # seconds the horizon's last state is scored as if held, its CoM moved to its capture point
     # (CoM + v·sqrt(z/g)): a terminal term for a shorter horizon; 0, the paper's cost alone

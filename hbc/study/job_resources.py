@@ -1,6 +1,6 @@
 """What a study job asks a cluster for: cores, memory and run time, scaled from measurements.
 
-The reference figures were measured on this project's 2-core machines (docs/status.md):
+The reference figures were measured on this project's 2-core machines (docs/experiments/performance-and-scale.md):
 CPU seconds per simulated second of one trial at the settings named beside them, the peak
 resident memory of a short trial, and the frames a simulated second adds in memory. A job's
 CPU time scales with the planner's rollout steps per simulated second, its memory with the

@@ -3,16 +3,16 @@ name: ms-human-700
 model:
   path_env: HBC_MS_HUMAN_700    # default path, if --model-path is not given
 # contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
-#   settings over the model file's; absent: as the model loads (docs/status.md, the feet section)
+#   settings over the model file's; absent: as the model loads (docs/experiments/feet.md)
 forward: [1, 0, 0]              # the body faces +x
 settings:                       # this model's own defaults (a user's --config/--set wins)
   planner:
     rollout_timestep: 0.002     # its own timestep: rollouts at 4 ms mispredict and it falls within 1 s
-    particles: 24               # with 12 it stood 16 of 20 seeded 5 s trials, with 24 (docs/status.md)
+    particles: 24               # with 12 it stood 16 of 20 seeded 5 s trials, with 24 (docs/experiments/standing.md)
     # 0.6 s + a 0.2 s terminal term, replanning every 0.12 s, λ = 3: 20 of 20 seeds stood 5 s,
     # as at the paper's 0.8 s with moving rollout arms, at 2.6x its sim s per CPU-core-second;
     # push test (seeds 1-20) 6 of 20 against its 5 of 20, and 6 of 20 with welded arms at 0.8 s
-    # (3 seeds lost, 3 saved; no difference is resolved). docs/status.md, issue 15. At λ = 0.1
+    # (3 seeds lost, 3 saved; no difference is resolved). docs/experiments/performance-and-scale.md. At λ = 0.1
     # the shorter horizon lost 2 of 20 seeds (the update there is nearly greedy).
     horizon: 0.6
     terminal_time: 0.2
@@ -24,7 +24,8 @@ settings:                       # this model's own defaults (a user's --config/-
     # stood with and without them; with them the largest stance was 21-36 cm against 41-90 and
     # the pelvis turned 5-10° against 26-69°, smaller on 6 of 6 (p = 0.031); the push test's
     # seeds 1-20 stood 13 of 20 against 6 (0 lost, 7 saved, McNemar p = 0.016); seeds 1-20 (5 s)
-    # 20 of 20 against 20 of 20; 8-16 % less CPU (docs/status.md, session 35)
+    # 20 of 20 against 20 of 20; 8-16 % less CPU (docs/experiments/long-standing.md, "MS-Human-700
+    # with the heading and stance terms")
     heading: 30
     stance: 100
 bodies:

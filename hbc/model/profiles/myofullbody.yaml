@@ -4,7 +4,7 @@ model:
   package: musclemimic-models   # loaded with musclemimic_models.get_xml_path(<package_model>)
   package_model: myofullbody
 # contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
-#   settings over the model file's; absent: as the model loads (docs/status.md, the feet section)
+#   settings over the model file's; absent: as the model loads (docs/experiments/feet.md)
 forward: [0, -1, 0]             # the body faces -y at the start
 settings:                       # this model's own defaults (a user's --config/--set wins)
   planner:
@@ -12,14 +12,15 @@ settings:                       # this model's own defaults (a user's --config/-
     # point: seeds 1-20 stood 18 of 20 (as the 0.8 s horizon of the paper's cost alone did with
     # moving-arm rollouts; 19 of 20 with welded ones), the push test's seeds 1-12 2 of 12 (as
     # both), at 2.5x the simulated seconds per CPU second of the old defaults; 0.6 s without the
-    # terminal term stood 14 of 20 (docs/status.md, issue 15's second part)
+    # terminal term stood 14 of 20 (docs/experiments/performance-and-scale.md, "a shorter horizon
+    # with a terminal term")
     horizon: 0.6
     terminal_time: 0.2
     # λ 30x the global 0.1, above the cost gaps between the best samples (about 1-3): at 0.1
     # the update put a median weight of 1.000 on the best sample, a greedy jump. Ten 60 s
     # trials (seeds 101-110) stood 9 of 10 at λ 3 (seeds 101-120: 18 of 20), 6 of 10 at 1 and
     # 3 of 10 at 0.1; falls 0.10, 0.49 and 1.08 a minute of standing; seeds 1-20 (5 s) 20 of 20
-    # at 3 and 1, 19 of 20 at 0.1; the push test's seeds 1-12 4, 3 and 4 of 12 (docs/status.md,
+    # at 3 and 1, 19 of 20 at 0.1; the push test's seeds 1-12 4, 3 and 4 of 12 (docs/experiments/long-standing.md,
     # "the planner's temperature" and "λ = 3 at 20 seeds")
     temperature: 3.0
   cost:
@@ -27,7 +28,7 @@ settings:                       # this model's own defaults (a user's --config/-
     # change in distance between the feet (m). Ten 60 s trials (seeds 101-110) stood 3 of 10
     # with them against 0 of 10, 23 s longer [+10, +35] paired by seed, with the stance kept
     # under 43 cm where it split to 80; seeds 1-20 (5 s) 19 of 20 against 18, the push test's
-    # seeds 1-12 4 of 12 against 2, at the same speed (docs/status.md, "heading and stance terms")
+    # seeds 1-12 4 of 12 against 2, at the same speed (docs/experiments/long-standing.md, "heading and stance terms")
     heading: 30
     stance: 100
 bodies:
