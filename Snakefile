@@ -21,6 +21,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/trials.smk"
 include: "workflow/rules/muscles.smk"
 include: "workflow/rules/events.smk"
+include: "workflow/rules/posturography.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/database.smk"
 include: "workflow/rules/renders.smk"
@@ -48,6 +49,8 @@ rule all:
         PLAN.shard_files("frames"),
         PLAN.shard_files("muscles"),
         rules.events.output,
+        rules.posturography.output,
+        rules.stabilogram.output,
         rules.com_trajectories.output,
         rules.balance_region.output,
         rules.contact_sites.output,

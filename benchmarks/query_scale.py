@@ -40,8 +40,8 @@ from pathlib import Path
 from rows import write_rows
 
 REPOSITORY = Path(__file__).resolve().parents[1]
-RULES = ["events", "contact_sites", "balance_region", "com_trajectories", "rectus_femoris", "emg", "push_test",
-         "database", "claims"]
+RULES = ["events", "posturography", "stabilogram", "contact_sites", "balance_region", "com_trajectories",
+         "rectus_femoris", "emg", "push_test", "database", "claims"]
 QUERIES = {
     "events by condition": "SELECT condition, count(*) n, avg(standing_time) FROM events GROUP BY ALL",
     "mean CoM height of standing frames": "SELECT t.condition, avg(f.com_z) FROM frames f JOIN trials t "

@@ -24,6 +24,8 @@ groups:
   simulate_shard: shard
   muscle_means: shard
   events: analysis
+  posturography: analysis
+  stabilogram: analysis
   com_trajectories: analysis
   balance_region: analysis
   contact_sites: analysis
@@ -44,6 +46,10 @@ resources:
   analysis_slot: 1
 set-resources:
   events:
+    analysis_slot: 1
+  posturography:
+    analysis_slot: 1
+  stabilogram:
     analysis_slot: 1
   com_trajectories:
     analysis_slot: 1

@@ -371,3 +371,43 @@ def learning_curve(curve: list[dict], differences: list[dict], references: dict[
     b.legend(fontsize=6)
     fig.tight_layout()
     return fig
+
+
+def stabilograms(examples: list[dict]):
+    """One row per condition's representative trial (posturography.representative): the centre
+    of pressure and the CoM in AP and in ML against time, and the statokinesigram (ML against
+    AP), with the trial's sway measures beside it. examples: condition, trial_id, time (n,),
+    cop (n, 2), com (n, 2) in mm from their means (AP, ML), and measures (its posturography
+    row); a condition without a standing stretch has time of length 0."""
+    rows = max(1, len(examples))
+    fig, axes = plt.subplots(rows, 4, figsize=(13, 2.6 * rows), squeeze=False,
+                             gridspec_kw={"width_ratios": [3, 3, 2, 2]})
+    for ax_row, ex in zip(axes, examples):
+        t_ax, ml_ax, sk_ax, text_ax = ax_row
+        text_ax.axis("off")
+        if not len(ex["time"]):
+            for ax in (t_ax, ml_ax, sk_ax):
+                ax.axis("off")
+            text_ax.text(0, 0.5, f"{ex['condition']}: no standing stretch", fontsize=8, va="center")
+            continue
+        for series, colour, name in ((ex["cop"], "#1f77b4", "CoP"), (ex["com"], "#d62728", "CoM")):
+            t_ax.plot(ex["time"], series[:, 0], color=colour, lw=0.8, label=name)
+            ml_ax.plot(ex["time"], series[:, 1], color=colour, lw=0.8, label=name)
+            sk_ax.plot(series[:, 1], series[:, 0], color=colour, lw=0.6, label=name)
+        t_ax.set_ylabel(f"{ex['condition']}\nAP (mm, anterior +)", fontsize=8)
+        ml_ax.set_ylabel("ML (mm, left +)", fontsize=8)
+        sk_ax.set_xlabel("ML (mm)", fontsize=8)
+        sk_ax.set_ylabel("AP (mm)", fontsize=8)
+        sk_ax.set_aspect("equal", adjustable="datalim")
+        m = ex["measures"]
+        lines = [ex["trial_id"], f"{m['seconds']:.2f} s standing"]
+        for signal in ("cop", "com"):
+            lines.append(f"{signal.upper()}: RMS AP {m[f'{signal}_rms_ap']:.1f}, ML {m[f'{signal}_rms_ml']:.1f} mm")
+            lines.append(f"  velocity {m[f'{signal}_mean_velocity']:.1f} mm/s, "
+                         f"ellipse {m[f'{signal}_ellipse_area']:.0f} mm², {m[f'{signal}_mean_frequency']:.2f} Hz")
+        text_ax.text(0, 0.5, "\n".join(lines), fontsize=7, va="center", family="monospace")
+    axes[0][0].legend(fontsize=7, loc="upper right")
+    for ax in axes[-1][:2]:
+        ax.set_xlabel("time (s)", fontsize=8)
+    fig.tight_layout()
+    return fig

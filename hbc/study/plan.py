@@ -158,6 +158,14 @@ class StudyPlan:
     def push_test_conditions(self) -> list[str]:
         return [self.exo["push_test"]["without"], self.exo["push_test"]["with"]] if self.exo else []
 
+    def posturography_pairs(self) -> list[list[str]]:
+        """The conditions compared by seed in posturography: each injury against the reference,
+        the device against none in the push test."""
+        pairs = [[injured, self.reference] for injured in self.injured]
+        if self.exo:
+            pairs.append([self.exo["push_test"]["with"], self.exo["push_test"]["without"]])
+        return pairs
+
     # --- push-recovery curves -----------------------------------------------------------
     def push_curve_levels(self) -> str:
         """Each curve condition's device, direction, level and impulse (JSON, for params)."""

@@ -2,6 +2,7 @@ rule database:
     input:
         unpack(PLAN.study_records),
         muscles=PLAN.shard_files("muscles"),
+        posturography="results/tables/posturography.parquet",
     output:
         "results/hbc.duckdb",
     log:
