@@ -1,6 +1,6 @@
 """The repository speaks of the project, not of how it was built: no work-item or session
-numbers and no "today" in its code, configs, profiles and docs (experiment entries are dated
-by date and commit instead)."""
+numbers and no results dated relative to their writing in its code, configs, profiles and docs
+(experiment entries are dated by date and commit instead)."""
 
 import re
 import subprocess

@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 import duckdb
+import numpy as np
 import polars as pl
 import pyarrow.parquet as pq
 import pytest
@@ -22,9 +23,9 @@ from replay import force_mismatch
 from workflow_util import ROOT, SNAKEMAKE, assert_same_records, snakemake
 
 FIGURES = ["com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg", "exo_bo",
-           "push_success", "push_glutei", "standing_duration", "sac_training"]
+           "push_success", "push_glutei", "standing_duration", "sac_training", "stabilogram"]
 ANALYSIS_RULES = {"events", "database", "all", "com_trajectories", "balance_region", "contact_sites", "renders", "claims",
-                  "rectus_femoris", "emg", "muscle_means", "study_plan"}
+                  "rectus_femoris", "emg", "muscle_means", "study_plan", "posturography", "stabilogram"}
 
 
 def planned_jobs(workdir) -> list[tuple[str, dict]]:
@@ -130,6 +131,48 @@ def test_database_and_query(study):
     assert r.stdout.split() == ["condition,n", "exo_off,1", "exo_on,1", "healthy,2", "injured,1"]
 
 
+def test_joint_angles_name_each_hinge_joint_of_each_frame(study):
+    meta = file_metadata(next((study / "results/frames").rglob("*.parquet")))
+    hinges = {n: a for n, t, a in zip(meta["qpos_joints"], meta["joint_type"], meta["qpos_address"]) if t == "hinge"}
+    slides = [n for n, t in zip(meta["qpos_joints"], meta["joint_type"]) if t == "slide"]
+    assert "knee_angle_r" in hinges and "hip_flexion_l" in hinges
+    con = duckdb.connect(str(study / "results/hbc.duckdb"), read_only=True)
+    cwd = os.getcwd()
+    os.chdir(study)
+    try:
+        frames = con.execute("SELECT count(*) FROM frames").fetchone()[0]
+        assert con.execute("SELECT count(*) FROM joint_angles").fetchone()[0] == frames * (len(hinges) + len(slides))
+        assert con.execute("SELECT count(*) FROM joint_angles WHERE angle_deg IS NULL").fetchone()[0] == frames * len(slides)
+        angle, qpos, deg = con.execute(
+            "SELECT j.angle, f.qpos, j.angle_deg FROM joint_angles j JOIN frames f USING (trial_id, time) "
+            "WHERE j.joint = 'hip_flexion_r' ORDER BY j.trial_id, j.time DESC LIMIT 1").fetchone()
+    finally:
+        os.chdir(cwd)
+    assert angle == qpos[hinges["hip_flexion_r"]] and deg == pytest.approx(np.degrees(angle))
+
+
+def test_posturography_has_a_row_per_trial_a_view_and_paired_comparisons(study):
+    con = duckdb.connect(str(study / "results/hbc.duckdb"), read_only=True)
+    cwd = os.getcwd()
+    os.chdir(study)
+    try:
+        rows = con.execute("SELECT p.trial_id, p.frames, p.cop_rms_ap, p.com_mean_velocity, t.duration FROM posturography p "
+                           "JOIN trials t USING (trial_id) ORDER BY 1").fetchall()
+    finally:
+        os.chdir(cwd)
+    assert len(rows) == 5
+    for trial_id, frames, cop_rms, com_velocity, duration in rows:
+        assert frames == round(duration / 0.002) + 1 and cop_rms > 0 and com_velocity > 0, trial_id  # tiny: settle 0
+    paired = pl.read_csv(study / "results/tables/posturography_paired.csv")
+    assert set(zip(paired["a"], paired["b"])) == {("injured", "healthy"), ("exo_on", "exo_off")}
+    assert set(paired["pairs"]) == {1}  # one seed each: a difference, no interval
+    summary = pl.read_csv(study / "results/tables/posturography_summary.csv")
+    assert summary.filter(pl.col("condition") == "healthy")["n"].to_list() == [2] * 14
+    r = subprocess.run([sys.executable, "-m", "hbc", "query", "--csv", "--results", str(study / "results"),
+                        "SELECT count(*) AS n FROM posturography"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.split() == ["n", "5"], r.stderr
+
+
 @pytest.mark.parametrize("condition", ["healthy", "injured", "exo_off", "exo_on"])
 def test_shard_forces_belong_to_their_frames(study, condition):
     """Replayed with mj_forward (with the condition's muscles, pushes and exoskeleton torque),
@@ -184,7 +227,7 @@ def test_a_change_to_hbc_reruns_the_stages_it_feeds(study, module, edit, reruns)
 
         shutil.rmtree(hbc_copy, ignore_errors=True)
     figure_rules = {"com_trajectories", "balance_region", "contact_sites", "rectus_femoris", "emg",
-                    "exo_bo_figure", "push_test", "standing_duration", "sac_training",
+                    "exo_bo_figure", "push_test", "standing_duration", "sac_training", "stabilogram",
                     "claims"}  # the claims read the figures' per-trial tables
     if reruns == "shards":
         assert {"simulate_shard", "tune_exo", "evaluate_baseline", "events", "database"} <= jobs

@@ -1,8 +1,10 @@
-"""The study's records in DuckDB: views `trials`, `frames`, `events` over the Parquet shards,
-and `muscle_means` over the per-trial muscle tables (hbc/records/muscle_means.py) where given."""
+"""The study's records in DuckDB: views `trials`, `frames`, `events` and `joint_angles` over
+the Parquet shards, `muscle_means` over the per-trial muscle tables (hbc/records/muscle_means.py) where given, and
+`claims` and `posturography` over the workflow's tables once written."""
 
 from __future__ import annotations
 
+import glob
 import json
 import os
 import re
@@ -17,7 +19,7 @@ import duckdb
 from hbc.core.errors import HbcError
 from hbc.core.limits import QUERY_MEMORY_MB, QUERY_TIMEOUT
 from hbc.records.manifest import ResultFiles, rebuild_hint
-from hbc.records.tables import atomic_write, verify_parquet
+from hbc.records.tables import atomic_write, file_metadata, verify_parquet
 
 
 def _source(files) -> str:
@@ -37,9 +39,32 @@ def create_views(con: duckdb.DuckDBPyConnection, trials, frames, muscles=None) -
             if files:  # a script that reads no frames need not name them
                 con.execute(f"CREATE OR REPLACE VIEW {view} AS SELECT * FROM "
                             f"read_parquet({_source(files)}, hive_partitioning = true, union_by_name = true)")
+        if frames:
+            add_joint_angles_view(con, frames)
     except duckdb.Error as e:
         raise HbcError(f"cannot read the study's Parquet files: {str(e).splitlines()[0]}") from None
     return con
+
+
+def add_joint_angles_view(con: duckdb.DuckDBPyConnection, frames) -> None:
+    """The view `joint_angles`: one row per frame and hinge or slide joint, by the model's own
+    joint names (the frames' metadata names each joint's type and place in qpos)."""
+    files = sorted(glob.glob(frames)) if isinstance(frames, (str, Path)) else list(frames)
+    if not files:
+        return
+    meta = file_metadata(files[0])
+    if "qpos_address" not in meta:  # frames written before the metadata named the addresses
+        return
+    joints = [(name, kind, int(address)) for name, kind, address in
+              zip(meta["qpos_joints"], meta["joint_type"], meta["qpos_address"]) if kind in ("hinge", "slide")]
+    if not joints:
+        return
+    values = ", ".join("('{}', '{}', {})".format(name.replace("'", "''"), kind, address + 1)
+                       for name, kind, address in joints)
+    con.execute("CREATE OR REPLACE VIEW joint_angles AS "
+                "SELECT f.trial_id, f.time, j.joint, j.type, f.qpos[j.qpos_index] AS angle, "
+                "CASE WHEN j.type = 'hinge' THEN degrees(f.qpos[j.qpos_index]) END AS angle_deg "
+                f"FROM frames f CROSS JOIN (VALUES {values}) AS j(joint, type, qpos_index)")
 
 
 def connect(trials, frames, muscles=None, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
@@ -64,17 +89,21 @@ def connect_results(results: str | Path = "results", partial: bool = False) -> d
     files = result_files(results, partial)
     muscles = files.paths("muscles")
     con = connect(files.paths("trials"), files.paths("frames"), muscles or None)
-    add_claims_view(con, Path(results) / CLAIMS)
+    add_table_views(con, Path(results))
     return con
 
 
-CLAIMS = "tables/claims.csv"  # under the results folder
+# the analysis tables that are views too, under the results folder, once the workflow wrote them
+TABLE_VIEWS = {"claims": "tables/claims.csv", "posturography": "tables/posturography.parquet"}
 
 
-def add_claims_view(con: duckdb.DuckDBPyConnection, claims: Path) -> None:
-    """The claims table as the view `claims`, once the workflow has written it."""
-    if claims.is_file():
-        con.execute(f"CREATE VIEW claims AS SELECT * FROM read_csv({_source(claims)}, header = true)")
+def add_table_views(con: duckdb.DuckDBPyConnection, results: Path) -> None:
+    """The views `claims` and `posturography` over the workflow's tables, where written."""
+    for view, name in TABLE_VIEWS.items():
+        path = results / name
+        if path.is_file():
+            reader = "read_csv({}, header = true)" if path.suffix == ".csv" else "read_parquet({})"
+            con.execute(f"CREATE VIEW {view} AS SELECT * FROM {reader.format(_source(path))}")
 
 
 def result_files(results: str | Path, partial: bool = False) -> ResultFiles:
@@ -107,7 +136,8 @@ READ_STATEMENTS = (duckdb.StatementType.SELECT,)
 HIDDEN_FUNCTIONS = {"duckdb_settings", "current_setting", "duckdb_extensions", "getenv", "duckdb_secrets",
                     "which_secret"}
 # the shard files each view reads
-VIEW_FILES = {"trials": ("trials",), "events": ("trials",), "frames": ("frames",), "muscle_means": ("muscles",)}
+VIEW_FILES = {"trials": ("trials",), "events": ("trials",), "frames": ("frames",), "joint_angles": ("frames",),
+              "muscle_means": ("muscles",)}
 
 
 def check_read_only(con: duckdb.DuckDBPyConnection, sql: str) -> None:
@@ -202,7 +232,7 @@ def query(sql: str, results: str | Path = "results", emit=None, *, partial: bool
     with _working_directory(results):
         con = duckdb.connect()
         create_views(con, files.files["trials"], files.files["frames"], files.files.get("muscles") or None)
-        add_claims_view(con, Path(CLAIMS))
+        add_table_views(con, Path("."))
         lock_down(con, memory_limit_mb)
         outcome = {}
 
@@ -233,11 +263,11 @@ def query(sql: str, results: str | Path = "results", emit=None, *, partial: bool
         raise error
 
 
-def write_database(path: str | Path, trials, frames, muscles=None) -> None:
-    """A DuckDB file holding the views over exactly these shards, by paths relative to the
-    folder the workflow runs in (the repository root: open it from there). A shard that goes
-    missing is an error when the database is read, not a trial silently left out; the
-    workflow rebuilds the file whenever its shards change."""
+def write_database(path: str | Path, trials, frames, muscles=None, posturography=None) -> None:
+    """A DuckDB file holding the views over exactly these shards (and the posturography
+    table), by paths relative to the folder the workflow runs in (the repository root: open
+    it from there). A shard that goes missing is an error when the database is read, not a
+    trial silently left out; the workflow rebuilds the file whenever its shards change."""
     path = Path(path)
 
     def relative(files):
@@ -247,6 +277,8 @@ def write_database(path: str | Path, trials, frames, muscles=None) -> None:
         os.unlink(tmp)  # duckdb creates its own file
         con = duckdb.connect(tmp)
         create_views(con, relative(trials), relative(frames), relative(muscles))
+        if posturography:
+            con.execute(f"CREATE VIEW posturography AS SELECT * FROM read_parquet({_source(os.path.relpath(posturography))})")
         con.close()
 
     connect(trials, frames, muscles).close()  # the given shards must be readable

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import mujoco
 import numpy as np
 
 from hbc.model.build import contact_record
@@ -130,11 +131,17 @@ def _fall_and_standing(result, profile) -> dict:
     return {**row, **quiet_standing(result, profile, row)}
 
 
+JOINT_TYPES = {int(mujoco.mjtJoint.mjJNT_FREE): "free", int(mujoco.mjtJoint.mjJNT_BALL): "ball",
+               int(mujoco.mjtJoint.mjJNT_SLIDE): "slide", int(mujoco.mjtJoint.mjJNT_HINGE): "hinge"}
+
+
 def frame_metadata(model, profile) -> dict:
     """What the frames' list columns mean, stored with the file."""
     return {
         "muscles": [model.actuator(int(i)).name for i in np.flatnonzero(model.actuator_dyntype == 4)],
         "qpos_joints": [model.joint(j).name for j in range(model.njnt)],
+        "qpos_address": [int(a) for a in model.jnt_qposadr],  # each joint's first entry in qpos
+        "joint_type": [JOINT_TYPES[int(t)] for t in model.jnt_type],
         "support_points": [p.name for p in profile.support_points],
         "forward": [float(x) for x in profile.forward],
         "timestep": model.opt.timestep,
