@@ -20,16 +20,17 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     import tempfile
     import time
 
-    from hbc.core.config import apply_overrides, parse_override
+    from hbc.core.config import apply_overrides
+    from hbc.model.build import contact_changes
     from hbc.model.condition import Condition
-    from hbc.model.profile import contact_variant
+    from hbc.model.profile import contact_variant, load_profile_file
     from hbc.study.runner import run_seeds
     from hbc.trial.setup import prepare
     from hbc.trial.standing import COLUMNS
 
     with tempfile.TemporaryDirectory(prefix="hbc-contact-") as folder:  # read again when the controller is built
         if contact:  # the model's profile with other contact settings
-            changes = {path[0]: value for path, value in map(parse_override, contact)}
+            changes = contact_changes(list(contact), load_profile_file(profile_path or model))
             profile_path = str(contact_variant(profile_path or model, changes, folder))
         setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
                         apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)

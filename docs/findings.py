@@ -13,6 +13,8 @@ from pathlib import Path
 
 from scipy import stats
 
+from hbc.analysis.claims import verdict
+
 DOCS = Path(__file__).resolve().parent
 ROWS = DOCS / "measurements"
 OUT = DOCS / "findings.md"
@@ -82,13 +84,13 @@ def baseline_rows() -> list[dict]:
     out = []
     for r in read(BASELINES):
         if r["decisions"] == "1000000" and r["compared"] == "hbc":
-            effect = num(r["effect"])
-            lo, hi = num(r["ci_low"]), num(r["ci_high"])
-            resolved = (hi < 0 or lo > 0) and num(r["p_value"]) < 0.05
-            out.append({"id": 2, "model": "MyoFullBody", "measure": f"{'SAC' if r['agent'] == 'sac' else 'DynSyn'} at 10⁶ decisions − HBC, standing time (s; HBC's rows end at their 10 s limit)",
-                        "effect": effect, "lo": lo, "hi": hi, "n": r["n"], "test": "Wilcoxon signed-rank, paired by seed",
-                        "p": num(r["p_value"]), "verdict": ("supported" if resolved and effect < 0 else "contradicted" if resolved
-                                                            else "inconclusive at this n"), "n80": "", "source": BASELINES})
+            lo, hi, p = num(r["ci_low"]), num(r["ci_high"]), num(r["p_value"])
+            agent = "SAC" if r["agent"] == "sac" else "DynSyn"
+            out.append({"id": 2, "model": "MyoFullBody",
+                        "measure": f"{agent} at 10⁶ decisions − HBC, standing time (s; HBC's rows end at their 10 s limit)",
+                        "effect": num(r["effect"]), "lo": lo, "hi": hi, "n": r["n"],
+                        "test": "Wilcoxon signed-rank, paired by seed", "p": p,
+                        "verdict": verdict(lo, hi, 0.0, -1, p), "n80": "", "source": BASELINES})
     return out
 
 
@@ -104,10 +106,10 @@ def device_rows() -> list[dict]:
     x, lo, hi = num(shift["threshold"]), num(shift["ci_low"]), num(shift["ci_high"])
     se = (hi - lo) / (2 * stats.norm.ppf(0.975))
     p = float(2 * stats.norm.sf(abs(x) / se))
-    out.append({"id": 9, "model": "MyoFullBody", "measure": "forward recovery threshold shift, with − without (N·s)", "effect": x,
-                "lo": lo, "hi": hi, "n": shift["trials"] + " trials", "test": "Wald (delta method)", "p": p,
-                "verdict": "supported" if lo > 0 else "contradicted" if hi < 0 else "inconclusive at this n", "n80": "",
-                "source": CURVE})
+    # the committed curve predates the shift's own p: the Wald p from the se its interval gives
+    out.append({"id": 9, "model": "MyoFullBody", "measure": "forward recovery threshold shift, with − without (N·s)",
+                "effect": x, "lo": lo, "hi": hi, "n": shift["trials"] + " trials", "test": "Wald (delta method)", "p": p,
+                "verdict": verdict(lo, hi, 0.0, 1, p), "n80": "", "source": CURVE})
     return out
 
 

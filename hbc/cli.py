@@ -13,8 +13,8 @@ import sys
 if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
     os.environ.setdefault("MUJOCO_GL", "egl")
 
-from hbc.core.config import apply_overrides, config_from_dict, parse_override, read_yaml  # noqa: E402
-from hbc.core.errors import ConfigError, HbcError  # noqa: E402
+from hbc.core.config import apply_overrides, config_from_dict, read_yaml  # noqa: E402
+from hbc.core.errors import HbcError  # noqa: E402
 from hbc.core.limits import QUERY_MEMORY_MB, QUERY_TIMEOUT, check_range  # noqa: E402
 from hbc.study.registry import CONTROLLERS  # noqa: E402
 
@@ -173,22 +173,13 @@ class _DeferredInterrupt:
 
 
 def _contact_changes(args, given: list[str] | None, flag: str) -> dict | None:
-    """--contact KEY=VALUE pairs as {key: value}, checked as the profile's contact section
-    would be (before any compute)."""
+    """--contact KEY=VALUE pairs as {key: value}, checked before any compute."""
     if not given:
         return None
-    from hbc.model.build import contact_options, profile_source
+    from hbc.model.build import contact_changes, profile_source
     from hbc.model.profile import load_profile_file
 
-    changes = {}
-    for item in given:
-        path, value = parse_override(item)
-        if len(path) != 1:
-            raise ConfigError(f"{flag} {item}: expected KEY=VALUE with one of the contact keys")
-        changes[path[0]] = value
-    raw = load_profile_file(profile_source(args.model, args.profile))
-    contact_options({**raw, "contact": {**(raw.get("contact") or {}), **changes}})
-    return changes
+    return contact_changes(given, load_profile_file(profile_source(args.model, args.profile)), flag)
 
 
 def main(argv=None) -> int:

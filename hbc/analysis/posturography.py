@@ -25,7 +25,7 @@ import polars as pl
 from scipy import stats
 
 from hbc.analysis.claims import paired_difference
-from hbc.analysis.statistics import body_axes
+from hbc.analysis.statistics import to_body_frame
 from hbc.records import database
 
 SIGNALS = ("cop", "com")
@@ -58,9 +58,7 @@ def sway_measures(time: np.ndarray, xy_mm: np.ndarray) -> dict[str, float]:
 
 def in_body_axes(x: np.ndarray, y: np.ndarray, forward) -> np.ndarray:
     """World x, y (m) as AP, ML (mm) for a body facing `forward`."""
-    ap, ml = body_axes(forward)
-    xy = np.column_stack([x, y]).astype(float)
-    return 1000.0 * np.column_stack([xy @ ap, xy @ ml])
+    return 1000.0 * to_body_frame(np.column_stack([x, y]), np.zeros(2), forward)
 
 
 def trial_posturography(frames, trials: list[tuple[str, dict]], forward) -> list[dict]:
@@ -121,7 +119,8 @@ def paired_comparisons(rows: list[dict], pairs: list[tuple[str, str]]) -> list[d
             y = np.array([by[b][s][column] for s in seeds], float)
             ok = np.isfinite(x) & np.isfinite(y)
             d = paired_difference(x[ok], y[ok], salt=i)
-            out.append({"a": a, "b": b, "measure": column, "unit": UNITS[column.split("_", 1)[1]], "pairs": int(ok.sum()),
+            out.append({"a": a, "b": b, "measure": column, "unit": UNITS[column.split("_", 1)[1]],
+                        "pairs": int(ok.sum()),
                         "mean_a": d["value_a"], "mean_b": d["value_b"], "difference": d["effect"],
                         "ci_low": d["ci_low"], "ci_high": d["ci_high"], "p_value": d["p_value"],
                         "test": "Wilcoxon signed-rank", "n_for_80_power": d["n_for_80_power"]})
@@ -176,7 +175,8 @@ def examples(con, sql_path, settle: float, forward, rows: list[dict]) -> list[di
             out.append({"condition": condition, "trial_id": "", "time": np.zeros(0), "cop": np.zeros((0, 2)),
                         "com": np.zeros((0, 2)), "measures": {}})
             continue
-        onset = con.sql("SELECT fall_onset_time FROM trials WHERE trial_id = $id", params={"id": row["trial_id"]}).fetchall()
+        onset = con.sql("SELECT fall_onset_time FROM trials WHERE trial_id = $id",
+                        params={"id": row["trial_id"]}).fetchall()
         f = _stretch_frames(con, sql_path, settle, [{"trial_id": row["trial_id"], "fall_onset_time": onset[0][0]}])
         ok = np.isfinite(f["cop_x"].to_numpy().astype(float))
         t = f["time"].to_numpy().astype(float)[ok]

@@ -8,7 +8,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from hbc.core.errors import HbcError
+from hbc.core.config import parse_override
+from hbc.core.errors import ConfigError, HbcError
 from hbc.model.condition import Condition
 from hbc.model.device import Exoskeleton, add_actuators
 from hbc.model.mujoco_tools import posed
@@ -65,6 +66,19 @@ def contact_options(raw_profile: dict) -> dict:
     if "feet_condim" in given and given["feet_condim"] not in (1, 3, 4, 6):
         raise HbcError(f"{where}.feet_condim must be 1, 3, 4 or 6, got {given['feet_condim']!r}")
     return dict(given)
+
+
+def contact_changes(items: list[str], raw_profile: dict, flag: str = "--contact") -> dict:
+    """KEY=VALUE items (a command line's) as contact settings {key: value}, checked as the
+    profile's `contact:` section with them would be, before any compute."""
+    changes = {}
+    for item in items:
+        path, value = parse_override(item)
+        if len(path) != 1:
+            raise ConfigError(f"{flag} {item}: expected KEY=VALUE with one of the contact keys")
+        changes[path[0]] = value
+    contact_options({**raw_profile, "contact": {**(raw_profile.get("contact") or {}), **changes}})
+    return changes
 
 
 def model_spec(raw_profile: dict, path=None, exo: Exoskeleton | None = None) -> mujoco.MjSpec:

@@ -1,6 +1,7 @@
 """The study's records in DuckDB: views `trials`, `frames`, `events` and `joint_angles` over
-the Parquet shards, `muscle_means` over the per-trial muscle tables (hbc/records/muscle_means.py) where given, and
-`claims` and `posturography` over the workflow's tables once written."""
+the Parquet shards, `muscle_means` over the per-trial muscle tables
+(hbc/records/muscle_means.py) where given, and `claims` and `posturography` over the
+workflow's tables once written."""
 
 from __future__ import annotations
 
@@ -100,10 +101,14 @@ TABLE_VIEWS = {"claims": "tables/claims.csv", "posturography": "tables/posturogr
 def add_table_views(con: duckdb.DuckDBPyConnection, results: Path) -> None:
     """The views `claims` and `posturography` over the workflow's tables, where written."""
     for view, name in TABLE_VIEWS.items():
-        path = results / name
-        if path.is_file():
-            reader = "read_csv({}, header = true)" if path.suffix == ".csv" else "read_parquet({})"
-            con.execute(f"CREATE VIEW {view} AS SELECT * FROM {reader.format(_source(path))}")
+        if (results / name).is_file():
+            add_table_view(con, view, results / name)
+
+
+def add_table_view(con: duckdb.DuckDBPyConnection, view: str, path: str | Path) -> None:
+    """A view over one CSV or Parquet table."""
+    reader = "read_csv({}, header = true)" if str(path).endswith(".csv") else "read_parquet({})"
+    con.execute(f"CREATE VIEW {view} AS SELECT * FROM {reader.format(_source(path))}")
 
 
 def result_files(results: str | Path, partial: bool = False) -> ResultFiles:
@@ -278,7 +283,7 @@ def write_database(path: str | Path, trials, frames, muscles=None, posturography
         con = duckdb.connect(tmp)
         create_views(con, relative(trials), relative(frames), relative(muscles))
         if posturography:
-            con.execute(f"CREATE VIEW posturography AS SELECT * FROM read_parquet({_source(os.path.relpath(posturography))})")
+            add_table_view(con, "posturography", os.path.relpath(posturography))
         con.close()
 
     connect(trials, frames, muscles).close()  # the given shards must be readable
