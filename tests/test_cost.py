@@ -122,3 +122,16 @@ def test_foot_travel_is_the_mean_horizontal_travel_of_the_support_points_since_t
     assert cost(_state(profile, support_start=start))[0] == pytest.approx(0.0, abs=1e-12)
     # a recorded frame has no rollout start: the term adds nothing there
     assert cost.terms(_state(profile, support_points=moved))["foot_travel"][0] == 0.0
+
+
+def test_the_pelvis_tilt_term_is_one_minus_the_cosine_of_its_tilt_and_ignores_yaw(profile):
+    up = np.array([0.0, 0.0, 1.0])  # the pelvis-fixed direction that is up in the natural posture
+    cost = BalanceCost(profile, CostWeights(pelvis_tilt=300.0), 1.6, pelvis_up=up)
+    for angle in (0.0, 0.2, -0.4):
+        tilted = np.array([[1.0, 0, 0, 0, np.cos(angle), -np.sin(angle), 0, np.sin(angle), np.cos(angle)]])
+        s = _state(profile, pelvis_rotation=tilted)
+        assert cost.terms(s)["pelvis_tilt"][0] == pytest.approx(1.0 - np.cos(angle))
+        assert cost(s)[0] == pytest.approx(300.0 * (1.0 - np.cos(angle)))
+    assert cost.terms(_state(profile, pelvis_rotation=_turned(1.2)))["pelvis_tilt"][0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="up direction"):
+        BalanceCost(profile, CostWeights(pelvis_tilt=1.0), 1.6)

@@ -4,7 +4,9 @@ over simulations (leading axis), and four terms the paper does not have, off by 
 start's facing|, w_qvel·|q̇| over the same joints as C_I, w_stance·|distance between the feet
 − the natural posture's| (docs/experiments/long-standing.md, "Standing to 60 s: heading and stance terms"), and
 w_travel·(mean horizontal travel of the support points since the rollout began), which only
-a rollout has (0 for a recorded frame; "the planner's temperature")."""
+a rollout has (0 for a recorded frame; "the planner's temperature"), and w_tilt·(1 − the
+vertical component of the pelvis's natural-posture up axis) (docs/experiments/feet.md,
+"posture on the planted feet")."""
 
 from __future__ import annotations
 
@@ -21,7 +23,7 @@ from hbc.model.support import norm as _norm
 from hbc.model.support import stance_widths, support_point_positions
 
 TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance",
-         "foot_travel")
+         "foot_travel", "pelvis_tilt")
 
 
 @dataclass
@@ -75,9 +77,10 @@ class BalanceCost:
         if weights.heading and pelvis_forward is None:
             raise ValueError("the heading term needs the pelvis's forward direction")  # a caller's slip
         self.pelvis_forward = pelvis_forward
-        if profile.head is None and weights.rotation and pelvis_up is None:
-            raise ValueError("a profile without a head needs the pelvis's up direction")  # a caller's slip
-        self.pelvis_up = pelvis_up if profile.head is None else None
+        if (profile.head is None and weights.rotation or weights.pelvis_tilt) and pelvis_up is None:
+            raise ValueError("the pelvis's up direction is needed")  # a caller's slip
+        self.pelvis_up = pelvis_up if profile.head is None else None  # the rotation term's, without a head
+        self.pelvis_up_tilt = pelvis_up
         if weights.stance and stance_width is None:
             raise ConfigError(f"bad config value cost.stance={weights.stance!r}: the stance term needs the natural "
                               "stance width, and the profile's support points do not say which foot they are on "
@@ -91,7 +94,7 @@ class BalanceCost:
                   stance_width: float | None) -> "BalanceCost":
         """The cost with the pelvis's natural-posture directions read from the model."""
         return cls(profile, weights, standing_height, pelvis_forward_local(model, profile), stance_width,
-                   pelvis_up_local(model, profile) if profile.head is None else None)
+                   pelvis_up_local(model, profile) if profile.head is None or weights.pelvis_tilt else None)
 
     def heading(self, s: BalanceState) -> np.ndarray:
         """|yaw| (rad) of the pelvis's forward direction from the profile's `forward`."""
@@ -122,6 +125,8 @@ class BalanceCost:
             out["joint_velocity"] = _norm(s.qvel[:, self.profile.imitation_dof])
         if "stance" in names and self.stance_width is not None:
             out["stance"] = np.abs(stance_widths(self.profile, feet) - self.stance_width)
+        if "pelvis_tilt" in names and self.pelvis_up_tilt is not None and s.pelvis_rotation is not None:
+            out["pelvis_tilt"] = 1.0 - (np.reshape(s.pelvis_rotation, (-1, 3, 3)) @ self.pelvis_up_tilt)[:, 2]
         if "foot_travel" in names:
             out["foot_travel"] = (np.zeros(len(s.com)) if s.support_start is None
                                   else _norm(feet[..., :2] - s.support_start).mean(axis=-1))

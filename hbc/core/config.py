@@ -87,6 +87,10 @@ class CostWeights:
     joint_velocity: float = 0.0
     stance: float = 0.0
     foot_travel: float = 0.0
+    # not in the paper (0: off): 1 − the vertical component of the pelvis's natural-posture up
+    # axis, its tilt from the natural posture's (C_R scores the head above the pelvis, which a
+    # pelvis tipped forward under a lumbar bent back still satisfies)
+    pelvis_tilt: float = 0.0
 
 
 @dataclass(frozen=True)
