@@ -27,6 +27,7 @@ dependencies:
       - docutils==0.22.4
       - dpath==2.2.0
       - duckdb==2.0.1
+      - ezc3d==1.7.2
       - farama-notifications==0.0.6
       - fastjsonschema==2.22.3
       - filelock==4.6.2
@@ -68,6 +69,7 @@ dependencies:
       - networkx==3.6.1
       - ninja==1.13.2
       - numpy==2.4.6
+      - opensim==4.6
       - packaging==25.0
       - pandas==3.1.2
       - pathspec==1.1.1

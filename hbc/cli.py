@@ -1,4 +1,4 @@
-"""hbc command line: `hbc simulate`, `hbc bench`, `hbc query`, `hbc render`."""
+"""hbc command line: `hbc simulate`, `hbc bench`, `hbc query`, `hbc render`, `hbc export`."""
 
 from __future__ import annotations
 
@@ -87,7 +87,83 @@ def parser() -> argparse.ArgumentParser:
                    help="read a results folder that does not match its study plan (see hbc query --partial)")
     r.add_argument("--muscles", choices=("none", "changed", "all"), default="none",
                    help="tendons drawn: none (fastest), only those the condition changed (in red), or all")
+    e = sub.add_parser("export", help="write trials as OpenSim (.mot, .sto, external loads) and C3D files")
+    e.add_argument("trials", nargs="*", metavar="TRIAL",
+                   help="trial ids under --results, or `hbc simulate` outputs (.parquet)")
+    e.add_argument("--query", metavar="SQL", help="the trials a query picks (its trial_id column), e.g. "
+                   "\"SELECT trial_id FROM trials WHERE outcome = 'fell'\"")
+    e.add_argument("--out", required=True, help="folder to write into: one folder per trial")
+    e.add_argument("--format", nargs="+", choices=("opensim", "c3d"), default=["opensim", "c3d"],
+                   help="opensim, c3d or both (default)")
+    e.add_argument("--results", default="results", help="the workflow's results folder (default: results)")
+    e.add_argument("--model-path", help="MJCF file of the trials' model (required for ms-human-700)")
+    e.add_argument("--profile", help="the trials' profile YAML, for a model of your own")
+    e.add_argument("--partial", action="store_true",
+                   help="read a results folder that does not match its study plan (see hbc query --partial)")
     return ap
+
+
+def _export(args) -> None:
+    from pathlib import Path
+
+    from hbc.analysis.export import export_trials, simulate_output
+    from hbc.records.database import query, result_files
+    from hbc.records.tables import writable
+
+    if not args.trials and not args.query:
+        raise HbcError("export: name trials (ids or hbc simulate outputs) or give --query SQL")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise HbcError(f"--out {out}: it is a file, not a folder")
+    writable(out / "trial")
+    picked = [t for t in args.trials if not t.endswith(".parquet")]
+    if args.query:
+        found = {}
+
+        def collect(relation):
+            if "trial_id" not in relation.columns:
+                raise HbcError(f"export: the query has no trial_id column (its columns: {', '.join(relation.columns)})")
+            found["ids"] = [str(i) for i in relation.pl()["trial_id"].to_list() if i is not None]
+
+        query(args.query, args.results, collect, partial=args.partial)
+        if not found.get("ids"):
+            raise HbcError("export: the query picked no trial")
+        picked += [i for i in dict.fromkeys(found["ids"]) if i not in picked]
+    requests = []
+    for path in (Path(t) for t in args.trials if t.endswith(".parquet")):
+        if not path.is_file():
+            raise HbcError(f"export: no such file {path}")
+        trials_files, frames_files = simulate_output(path)
+        requests.append((read_trial_id(path), trials_files, frames_files))
+    if picked:
+        files = result_files(args.results, args.partial)
+        known = set()
+        for trials_file in files.paths("trials"):
+            known |= set(read_trial_ids(trials_file))
+        unknown = [t for t in picked if t not in known]
+        if unknown:
+            where = "" if Path(args.results) == Path("results") else f" --results {args.results}"
+            raise HbcError(f"export: no trial {unknown[0]!r} under {args.results} (list them: hbc query{where} "
+                           "\"SELECT trial_id FROM trials\")")
+        frames = set(files.paths("frames"))
+        pairs = [(p, files.results / "frames" / p.relative_to(files.results / "trials")) for p in files.paths("trials")]
+        pairs = [(p, f) for p, f in pairs if f in frames]
+        requests += [(t, [p for p, _ in pairs], [f for _, f in pairs]) for t in picked]
+    export_trials(requests, out, tuple(args.format), args.model_path, args.profile,
+                  progress=lambda k, n, trial, folder: print(f"{k}/{n} {trial} -> {folder}", flush=True))
+
+
+def read_trial_ids(path) -> list[str]:
+    from hbc.records.tables import read_table
+
+    return [str(i) for i in read_table(path).column("trial_id").to_pylist()]
+
+
+def read_trial_id(path) -> str:
+    ids = read_trial_ids(path)
+    if not ids:
+        raise HbcError(f"export: {path} holds no trial")
+    return ids[0]
 
 
 def _render(args) -> None:
@@ -190,6 +266,9 @@ def main(argv=None) -> int:
             return 0
         if args.command == "render":
             _render(args)
+            return 0
+        if args.command == "export":
+            _export(args)
             return 0
         values = _config(args)
         if args.command == "simulate":

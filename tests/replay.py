@@ -13,6 +13,7 @@ from hbc.model.push import Push
 from hbc.records.tables import GROUND_REACTION_COLUMNS
 from hbc.trial.frames import ground_contacts
 from hbc.trial.ground_reaction import foot_reactions, foot_sides
+from hbc.trial.joint_moments import JointMoments
 from hbc.trial.loop import push_body
 
 
@@ -30,9 +31,10 @@ def force_mismatch(trials_path, frames_path) -> dict:
     of body-frames whose ground force, and of frames where some muscle force, differs from
     the recorded one by more than 2 % (of at least 20 N and 5 N), and of foot-frames whose
     vertical ground reaction does (of at least 20 N) or, loaded with 20 N or more, whose
-    centre of pressure moved 2 mm or more."""
+    centre of pressure moved 2 mm or more, and of frames where some joint's muscle or net moment
+    differs by more than 2 % (of at least 5 N·m)."""
     frames = pq.read_table(frames_path).to_pylist()
-    bad = total = mbad = mtotal = gbad = gtotal = 0
+    bad = total = mbad = mtotal = gbad = gtotal = jbad = 0
     for row in pq.read_table(trials_path).to_pylist():
         condition = _condition(row)
         model, profile, _ = build(row["model"], condition=condition)
@@ -42,6 +44,7 @@ def force_mismatch(trials_path, frames_path) -> dict:
         pushes = condition.push.schedule(row["seed"], profile.forward) if condition.push else []
         pushed = push_body(model, profile, condition.push.body) if condition.push else -1
         feet = foot_sides(profile, model)
+        moments = JointMoments(model, exo if condition.exo else None)
         for f in (f for f in frames if f["trial_id"] == row["trial_id"]):
             data.qpos[:], data.qvel[:] = f["qpos"], f["qvel"]
             data.act[model.actuator_actadr[muscles]] = f["activation"]
@@ -67,5 +70,10 @@ def force_mismatch(trials_path, frames_path) -> dict:
             want, got = data.actuator_force[muscles], np.asarray(f["muscle_force"], float)
             mtotal += 1
             mbad += bool(np.any(~(np.abs(got - want) <= 0.02 * np.maximum(np.abs(want), 5.0))))
+            for want, got in zip(moments(data, data.qvel), (f["joint_moment_muscle"], f["joint_moment_net"])):
+                got = np.asarray(got, float)
+                jbad += bool(np.any(~(np.abs(got - want) <= 0.02 * np.maximum(np.abs(want), 5.0))))
     return {"body_frames": total, "contact_share": bad / max(total, 1), "frames": mtotal,
-            "muscle_share": mbad / max(mtotal, 1), "foot_frames": gtotal, "ground_reaction_share": gbad / max(gtotal, 1)}
+            "muscle_share": mbad / max(mtotal, 1), "foot_frames": gtotal,
+            "ground_reaction_share": gbad / max(gtotal, 1),
+            "moment_share": jbad / max(2 * mtotal, 1)}

@@ -131,3 +131,4 @@ def test_a_fall_is_recorded_and_the_trial_stops_after_it(tmp_path):
     assert check["body_frames"] > 1000
     assert check["contact_share"] <= 0.01 and check["muscle_share"] <= 0.01, check
     assert check["foot_frames"] == 2 * check["frames"] and check["ground_reaction_share"] <= 0.01, check
+    assert check["moment_share"] <= 0.01, check

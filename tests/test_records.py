@@ -22,6 +22,9 @@ def _frames(n=3, nq=4, nm=2):
         f.qvel.append(np.zeros(nq))
         f.muscle_force.append(np.full(nm, -10.0, np.float32))
         f.activation.append(np.full(nm, 0.2, np.float32))
+        f.excitation.append(np.full(nm, 0.3, np.float32))
+        f.joint_moment_muscle.append(np.full(nq - 1, 12.5 + i, np.float32))
+        f.joint_moment_net.append(np.full(nq - 1, -40.25, np.float32))
         f.contacts.append([{"body": "calcn_r", "part": "foot", "force": 400.0, "pos": [0.0, 0.1, 0.0]}] * (i + 1))
         f.plan_cost.append(1.5)
         f.cost.append(2.0 + i)
@@ -46,6 +49,9 @@ def test_frames_round_trip_through_parquet(tmp_path):
     assert rows[2]["cost"] == 4.0 and rows[0]["exo_torque"] == [1.0, -1.0]
     assert [rows[1][c] for c in tables.GROUND_REACTION_COLUMNS] == list(np.arange(18.0) + 1)
     assert rows[0]["right_fz"] == 2.0 and rows[0]["left_cop_x"] == 9.0 and rows[0]["tz"] == 17.0
+    # 9 significant bits: 0.3 to 2**-9, 12.5, 14.5 and -40.25 exactly
+    assert rows[2]["excitation"] == [pytest.approx(0.3, rel=2e-3)] * 2 and rows[2]["excitation"][0] != np.float32(0.3)
+    assert rows[2]["joint_moment_muscle"] == [14.5] * 3 and rows[0]["joint_moment_net"] == [-40.25] * 3
 
 
 def test_frames_without_an_exoskeleton_have_empty_exo_lists():

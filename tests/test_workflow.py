@@ -151,6 +151,41 @@ def test_joint_angles_name_each_hinge_joint_of_each_frame(study):
     assert angle == qpos[hinges["hip_flexion_r"]] and deg == pytest.approx(np.degrees(angle))
 
 
+def test_joint_moments_view_reads_each_joints_moments(study):
+    meta = file_metadata(next((study / "results/frames").rglob("*.parquet")))
+    dof = meta["dof_address"][meta["qpos_joints"].index("knee_angle_r")]
+    con = duckdb.connect(str(study / "results/hbc.duckdb"), read_only=True)
+    cwd = os.getcwd()
+    os.chdir(study)
+    try:
+        muscle, net, muscles, nets = con.execute(
+            "SELECT j.muscle, j.net, f.joint_moment_muscle, f.joint_moment_net FROM joint_moments j "
+            "JOIN frames f USING (trial_id, time) WHERE j.joint = 'knee_angle_r' ORDER BY j.trial_id, j.time LIMIT 1"
+        ).fetchone()
+    finally:
+        os.chdir(cwd)
+    assert (muscle, net) == (muscles[dof], nets[dof]) and net != 0.0
+
+
+def test_export_takes_the_trials_a_query_picks(study, tmp_path):
+    def export(*args):
+        return subprocess.run([sys.executable, "-m", "hbc", "export", "--results", str(study / "results"), *args],
+                              capture_output=True, text=True)
+
+    r = export("--query", "SELECT trial_id FROM trials WHERE condition = 'healthy' ORDER BY seed",
+               "--format", "c3d", "--out", str(tmp_path / "out"))
+    assert r.returncode == 0, r.stderr
+    folders = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert len(folders) == 2 and all(sorted(p.name for p in (tmp_path / "out" / f).iterdir()) == ["trial.c3d"]
+                                     for f in folders)
+    for args, message in ((["--query", "SELECT trial_id FROM trials WHERE seed < 0"], "picked no trial"),
+                          (["--query", "SELECT seed FROM trials"], "no trial_id column"),
+                          (["no/such/trial"], "no trial 'no/such/trial'")):
+        r = export(*args, "--out", str(tmp_path / "bad"))
+        assert r.returncode == 2 and message in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+        assert not (tmp_path / "bad").exists()
+
+
 def test_posturography_has_a_row_per_trial_a_view_and_paired_comparisons(study):
     con = duckdb.connect(str(study / "results/hbc.duckdb"), read_only=True)
     cwd = os.getcwd()
@@ -182,6 +217,7 @@ def test_shard_forces_belong_to_their_frames(study, condition):
     assert check["frames"] > 20 and check["body_frames"] >= check["frames"]
     assert check["contact_share"] <= 0.01 and check["muscle_share"] <= 0.01, check
     assert check["foot_frames"] == 2 * check["frames"] and check["ground_reaction_share"] <= 0.01, check
+    assert check["moment_share"] <= 0.01, check
 
 
 def test_events_say_what_each_trial_was(study):

@@ -1,5 +1,5 @@
-"""The study's records in DuckDB: views `trials`, `frames`, `events` and `joint_angles` over
-the Parquet shards, `muscle_means` over the per-trial muscle tables
+"""The study's records in DuckDB: views `trials`, `frames`, `events`, `joint_angles` and
+`joint_moments` over the Parquet shards, `muscle_means` over the per-trial muscle tables
 (hbc/records/muscle_means.py) where given, and `claims` and `posturography` over the
 workflow's tables once written."""
 
@@ -41,31 +41,38 @@ def create_views(con: duckdb.DuckDBPyConnection, trials, frames, muscles=None) -
                 con.execute(f"CREATE OR REPLACE VIEW {view} AS SELECT * FROM "
                             f"read_parquet({_source(files)}, hive_partitioning = true, union_by_name = true)")
         if frames:
-            add_joint_angles_view(con, frames)
+            add_joint_views(con, frames)
     except duckdb.Error as e:
         raise HbcError(f"cannot read the study's Parquet files: {str(e).splitlines()[0]}") from None
     return con
 
 
-def add_joint_angles_view(con: duckdb.DuckDBPyConnection, frames) -> None:
-    """The view `joint_angles`: one row per frame and hinge or slide joint, by the model's own
-    joint names (the frames' metadata names each joint's type and place in qpos)."""
+def add_joint_views(con: duckdb.DuckDBPyConnection, frames) -> None:
+    """The views `joint_angles` and `joint_moments`: one row per frame and hinge or slide
+    joint, by the model's own joint names (the frames' metadata names each joint's type and
+    place in qpos and qvel)."""
     files = sorted(glob.glob(frames)) if isinstance(frames, (str, Path)) else list(frames)
     if not files:
         return
     meta = file_metadata(files[0])
     if "qpos_address" not in meta:  # frames written before the metadata named the addresses
         return
-    joints = [(name, kind, int(address)) for name, kind, address in
-              zip(meta["qpos_joints"], meta["joint_type"], meta["qpos_address"]) if kind in ("hinge", "slide")]
+    joints = [(name.replace("'", "''"), kind, int(qpos) + 1, int(dof) + 1) for name, kind, qpos, dof in
+              zip(meta["qpos_joints"], meta["joint_type"], meta["qpos_address"],
+                  meta.get("dof_address", meta["qpos_address"])) if kind in ("hinge", "slide")]
     if not joints:
         return
-    values = ", ".join("('{}', '{}', {})".format(name.replace("'", "''"), kind, address + 1)
-                       for name, kind, address in joints)
+    values = ", ".join(f"('{name}', '{kind}', {qpos}, {dof})" for name, kind, qpos, dof in joints)
+    joint_table = f"(VALUES {values}) AS j(joint, type, qpos_index, dof_index)"
     con.execute("CREATE OR REPLACE VIEW joint_angles AS "
                 "SELECT f.trial_id, f.time, j.joint, j.type, f.qpos[j.qpos_index] AS angle, "
                 "CASE WHEN j.type = 'hinge' THEN degrees(f.qpos[j.qpos_index]) END AS angle_deg "
-                f"FROM frames f CROSS JOIN (VALUES {values}) AS j(joint, type, qpos_index)")
+                f"FROM frames f CROSS JOIN {joint_table}")
+    if "dof_address" in meta:
+        con.execute("CREATE OR REPLACE VIEW joint_moments AS "
+                    "SELECT f.trial_id, f.time, j.joint, j.type, "
+                    "f.joint_moment_muscle[j.dof_index] AS muscle, f.joint_moment_net[j.dof_index] AS net "
+                    f"FROM frames f CROSS JOIN {joint_table}")
 
 
 def connect(trials, frames, muscles=None, database: str = ":memory:") -> duckdb.DuckDBPyConnection:
@@ -142,6 +149,7 @@ HIDDEN_FUNCTIONS = {"duckdb_settings", "current_setting", "duckdb_extensions", "
                     "which_secret"}
 # the shard files each view reads
 VIEW_FILES = {"trials": ("trials",), "events": ("trials",), "frames": ("frames",), "joint_angles": ("frames",),
+              "joint_moments": ("frames",),
               "muscle_means": ("muscles",)}
 
 

@@ -16,8 +16,8 @@ import pyarrow.parquet as pq
 
 from hbc.core.errors import HbcError
 
-CONTACT = pa.struct([("body", pa.string()), ("part", pa.string()), ("force", pa.float64()),
-                     ("x", pa.float64()), ("y", pa.float64()), ("z", pa.float64())])
+CONTACT = pa.struct([("body", pa.string()), ("part", pa.string()), ("force", pa.float32()),
+                     ("x", pa.float32()), ("y", pa.float32()), ("z", pa.float32())])
 
 # per frame, the ground reaction under the right foot, the left and both (hbc/trial/ground_reaction.py)
 GROUND_REACTION_COLUMNS = tuple(f"{side}{c}" for side in ("right_", "left_", "")
@@ -71,6 +71,8 @@ FRAME_SCHEMA = pa.schema([
     ("support_points", pa.list_(pa.float32())), ("points_in_contact", pa.list_(pa.bool_())),
     ("qpos", pa.list_(pa.float64())), ("qvel", pa.list_(pa.float32())),
     ("muscle_force", pa.list_(pa.float32())), ("activation", pa.list_(pa.float32())),
+    ("excitation", pa.list_(pa.float32())),
+    ("joint_moment_muscle", pa.list_(pa.float32())), ("joint_moment_net", pa.list_(pa.float32())),
     ("contacts", pa.list_(CONTACT)), ("plan_cost", pa.float64()), ("cost", pa.float64()),
     *[(column, pa.float32()) for column in GROUND_REACTION_COLUMNS],
     ("exo_torque", pa.list_(pa.float32())), ("exo_power", pa.list_(pa.float32())),
@@ -83,6 +85,12 @@ FRAME_SCHEMA = pa.schema([
 # <= 2**-13 = 1.2e-4: 0.006 N of a 50 N force). The dropped bits are zero, which the
 # byte-stream-split encoding stores in next to nothing.
 MUSCLE_MANTISSA_BITS = 12
+# Joint moments and excitations keep 8 bits (relative error <= 2**-9 = 0.002: 0.2 N·m of
+# 100 N·m, well below what inverse dynamics from measured motion resolves), which keeps the
+# frames within 25 % of their size before the ground reaction, moment and excitation columns
+# (docs/data.md, "Stored precision"). Parquet's float16 would be smaller, but DuckDB cannot
+# read it byte-stream split.
+SIGNAL_MANTISSA_BITS = 8
 
 
 def rounded_mantissa(values, bits: int = MUSCLE_MANTISSA_BITS) -> np.ndarray:
@@ -122,6 +130,9 @@ def frames_table(trial_id: str, frames, every: int = 1) -> pa.Table:
         "qpos": pick(frames.qpos), "qvel": pick(frames.qvel),
         "muscle_force": [rounded_mantissa(f) for f in pick(frames.muscle_force)],
         "activation": [rounded_mantissa(a) for a in pick(frames.activation)],
+        "excitation": [rounded_mantissa(u, SIGNAL_MANTISSA_BITS) for u in pick(frames.excitation)],
+        "joint_moment_muscle": [rounded_mantissa(t, SIGNAL_MANTISSA_BITS) for t in pick(frames.joint_moment_muscle)],
+        "joint_moment_net": [rounded_mantissa(t, SIGNAL_MANTISSA_BITS) for t in pick(frames.joint_moment_net)],
         "contacts": contacts, "plan_cost": pick(frames.plan_cost), "cost": pick(frames.cost),
         **dict(zip(GROUND_REACTION_COLUMNS, np.array(pick(frames.ground_reaction), np.float32).reshape(n, 18).T)),
         "exo_torque": pick(frames.exo_torque) if frames.exo_torque else [[]] * n,

@@ -16,6 +16,7 @@ from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_lo
 from hbc.model.profile import Profile
 from hbc.trial.ground_reaction import foot_reactions, foot_sides
 from hbc.trial.impacts import forces_per_body, ground_hits
+from hbc.trial.joint_moments import JointMoments
 
 
 @dataclass
@@ -33,6 +34,9 @@ class Frames:
     qvel: list = field(default_factory=list)
     muscle_force: list = field(default_factory=list)
     activation: list = field(default_factory=list)
+    excitation: list = field(default_factory=list)  # the muscles' controls u, beside their activations
+    joint_moment_muscle: list = field(default_factory=list)  # (nv,) hbc/trial/joint_moments.py
+    joint_moment_net: list = field(default_factory=list)  # (nv,) inverse dynamics
     contacts: list = field(default_factory=list)  # list of dict(body, part, force, pos)
     plan_cost: list = field(default_factory=list)
     cost: list = field(default_factory=list)  # the balance cost of the frame's own state
@@ -80,6 +84,7 @@ class FrameRecorder:
         self.forward_local = pelvis_forward_local(model, self.profile)
         self.up_local = pelvis_up_local(model, self.profile)
         self.foot_side = foot_sides(self.profile, model)
+        self.joint_moments = JointMoments(model, self.exo_ids)
 
     def heading(self, data) -> np.ndarray:
         """The pelvis's forward direction, horizontal unit vector (world x, y)."""
@@ -98,6 +103,7 @@ class FrameRecorder:
         frames.qpos.append(data.qpos.copy())
         frames.qvel.append(data.qvel.copy())
         frames.activation.append(data.act[self.act_adr].astype(np.float32))
+        frames.excitation.append(data.ctrl[self.muscles].astype(np.float32))
         frames.plan_cost.append(self.controller.plan_cost)
         frames.cost.append(float(self.cost(state_from_arrays(profile, data.xpos[None], data.xmat[None],
                                                              data.subtree_com[None], data.qpos[None],
@@ -117,6 +123,9 @@ class FrameRecorder:
         frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
         frames.com_inside.append(support.contains(hull, frames.com[-1][:2]))
         frames.muscle_force.append(data.actuator_force[self.muscles].astype(np.float32))
+        muscle, net = self.joint_moments(data, frames.qvel[-1])
+        frames.joint_moment_muscle.append(muscle.astype(np.float32))
+        frames.joint_moment_net.append(net.astype(np.float32))
         if self.exo_ids is not None:
             torque = data.actuator_force[self.exo_ids].copy()
             frames.exo_torque.append(torque.astype(np.float32))

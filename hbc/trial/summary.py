@@ -141,6 +141,7 @@ def frame_metadata(model, profile) -> dict:
         "muscles": [model.actuator(int(i)).name for i in np.flatnonzero(model.actuator_dyntype == 4)],
         "qpos_joints": [model.joint(j).name for j in range(model.njnt)],
         "qpos_address": [int(a) for a in model.jnt_qposadr],  # each joint's first entry in qpos
+        "dof_address": [int(a) for a in model.jnt_dofadr],  # ... in qvel and the joint moments
         "joint_type": [JOINT_TYPES[int(t)] for t in model.jnt_type],
         "support_points": [p.name for p in profile.support_points],
         "forward": [float(x) for x in profile.forward],

@@ -1,0 +1,188 @@
+"""Write the result tables of docs/experiments/*.md from the committed rows of
+docs/measurements/. A generated table sits between two markers, the first naming its spec:
+
+    <!-- table: feet_myofullbody_5s (python docs/experiments/tables.py) -->
+    | ... |
+    <!-- end table -->
+
+python docs/experiments/tables.py          rewrite every generated table
+python docs/experiments/tables.py --check  exit 1 if a table is not what its rows give
+"""
+
+import csv
+import math
+import re
+import statistics
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROWS = HERE.parent / "measurements"
+MARKER = re.compile(r"^<!-- table: (?P<name>[\w-]+) \(python docs/experiments/tables\.py\) -->\n"
+                    r"(?P<body>.*?)^<!-- end table -->\n", re.M | re.S)
+SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def read(name: str) -> list[dict]:
+    with (ROWS / name).open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(x) -> float:
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def value(x: float, scale: float = 1.0) -> str:
+    """One decimal below 100, none from 100 on; a dash for a missing value."""
+    x *= scale
+    if not math.isfinite(x):
+        return "–"
+    text = f"{x:.0f}" if abs(x) >= 100 else f"{x:.1f}"
+    return text.replace("-", "−")
+
+
+def g3(x: float) -> str:
+    """Three significant digits, a true minus sign."""
+    return "–" if not math.isfinite(x) else f"{x:.3g}".replace("-", "−")
+
+
+def share(x: float) -> str:
+    return "–" if not math.isfinite(x) else f"{x:.2f}"
+
+
+def p_value(p: float) -> str:
+    if not math.isfinite(p):
+        return "–"
+    if p >= 1e-3:
+        return f"{p:.2g}"
+    mantissa, exponent = f"{p:.0e}".split("e")
+    return f"{mantissa}·10{str(int(exponent)).translate(SUPERSCRIPT)}"
+
+
+def table(header: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return "\n".join(lines + ["| " + " | ".join(r) + " |" for r in rows]) + "\n"
+
+
+def median_range(summary: dict, measure: str, fmt) -> str:
+    row = summary[measure]
+    return f"{fmt(num(row['median']))} ({fmt(num(row['min']))}–{fmt(num(row['max']))})"
+
+
+def paired(summary: dict, measure: str, fmt) -> str:
+    row = summary[measure]
+    if not row["paired_pairs"]:
+        return ""
+    return (f"{fmt(num(row['paired_median_diff']))} [{fmt(num(row['paired_ci_low']))}, "
+            f"{fmt(num(row['paired_ci_high']))}], p = {p_value(num(row['paired_p']))}")
+
+
+def arm_summaries(name: str) -> dict[str, dict[str, dict]]:
+    """quiet_standing.py's summary: arm -> measure -> row."""
+    out: dict[str, dict[str, dict]] = {}
+    for r in read(name):
+        out.setdefault(r["arm"], {})[r["measure"]] = r
+    return out
+
+
+def cpu_seconds(name: str, arm: str) -> str:
+    rows = [r for r in read(name) if (" ".join(x for x in (r["contact"], r["settings"]) if x) or "defaults") == arm]
+    cpu = [num(r["cpu_s"]) for r in rows]
+    return f"{statistics.median(cpu):.0f} ({min(cpu):.0f}–{max(cpu):.0f})" if cpu else "–"
+
+
+def contact_arms(summary_file: str, rows_file: str | None, arms: dict[str, str]) -> str:
+    """The foot-contact arms of feet.md: per arm its standing and quiet-standing measures,
+    the settled slip paired against arm A."""
+    summaries = arm_summaries(summary_file)
+    mm = lambda x: value(x, 1000.0)  # noqa: E731
+    header = ["arm", "stood", "quiet", "settled slip, mm", "paired vs A", "heel distance change, mm",
+              "heels down, share", "pelvis tilt, ° (median)", "hip flexion, ° (median)", "pelvis yaw, ° (largest)"]
+    header += (["CPU s a trial"] if rows_file else []) + ["speed vs A"]
+    rows = []
+    for label, arm in arms.items():
+        s = summaries[arm]
+        first = next(iter(s.values()))
+        row = [label, f"{first['stood']}/{first['trials']}", first["quiet"], median_range(s, "settled_foot_slip", mm),
+               paired(s, "settled_foot_slip", mm), median_range(s, "heel_distance_change", mm),
+               median_range(s, "heels_down_share", share), median_range(s, "pelvis_tilt_median_deg", value),
+               median_range(s, "hip_flexion_median_deg", value), median_range(s, "pelvis_yaw_max_deg", value)]
+        row += ([cpu_seconds(rows_file, arm)] if rows_file else []) + [f"{num(first['speed_ratio']):.2f}"]
+        rows.append(row)
+    return table(header, rows)
+
+
+def claims(name: str, keep=lambda r: True) -> str:
+    """A claims table (hbc/analysis/claims.py's columns) as the experiment entries show it."""
+    header = ["#", "claim", "compared", "value a / b", "effect [95 % CI]", "test, p", "n (paired)",
+              "n for 80 % power", "verdict"]
+    rows = []
+    for r in read(name):
+        if not keep(r):
+            continue
+        a, b = num(r["value_a"]), num(r["value_b"])
+        ab = f"{g3(a)} / {g3(b)}" if math.isfinite(b) else g3(a)
+        lo, hi = num(r["ci_low"]), num(r["ci_high"])
+        effect = g3(num(r["effect"])) + (f" [{g3(lo)}, {g3(hi)}]" if math.isfinite(lo) else "")
+        n = r["n"] + (" (paired)" if r["paired"] in ("True", "true") else "")
+        rows.append([r["claim_id"], r["claim"], r["compared"], ab, effect,
+                     f"{r['test']}, {p_value(num(r['p_value']))}", n, r["n_for_80_power"] or "–", r["verdict"]])
+    return table(header, rows)
+
+
+TABLES = {
+    "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
+        "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
+        "D": "cone=elliptic impratio=100 cost.imitation=30"}),
+    "feet_ms-human-700_5s": lambda: contact_arms(
+        "contact_quiet_standing_ms-human-700_5s_summary.csv", "contact_quiet_standing_ms-human-700_5s.csv",
+        {"A": "defaults", "C": "cone=elliptic impratio=100 feet_condim=4"}),
+    "claims_myofullbody_40pairs": lambda: claims("claims_myofullbody_40pairs.csv"),
+    "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
+    "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
+}
+
+
+def render(text: str, where: str) -> tuple[str, list[str]]:
+    """The text with its generated tables rewritten, and the names of those that changed."""
+    changed = []
+
+    def one(match):
+        name = match["name"]
+        if name not in TABLES:
+            raise SystemExit(f"{where}: no table spec {name!r} in docs/experiments/tables.py")
+        body = TABLES[name]()
+        if body != match["body"]:
+            changed.append(name)
+        return match.group(0).replace(match["body"], body, 1) if match["body"] else \
+            match.group(0).replace("-->\n", "-->\n" + body, 1)
+
+    return MARKER.sub(one, text), changed
+
+
+def main(argv: list[str]) -> int:
+    check = "--check" in argv
+    stale, used = [], set()
+    for path in sorted(HERE.glob("*.md")):
+        text = path.read_text()
+        used |= {m["name"] for m in MARKER.finditer(text)}
+        new, changed = render(text, path.name)
+        if changed:
+            stale += [f"{path.name}: {name}" for name in changed]
+            if not check:
+                path.write_text(new)
+    unused = sorted(set(TABLES) - used)
+    if unused:
+        print(f"table specs no entry shows: {', '.join(unused)}", file=sys.stderr)
+        return 1
+    if check and stale:
+        print("stale tables (rewrite them: python docs/experiments/tables.py): " + "; ".join(stale), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
