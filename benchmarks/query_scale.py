@@ -219,7 +219,7 @@ def main():
     rows = []
     py = sys.executable
     # every shard's pages checked once (database.connect remembers it per file version)
-    check = ("import glob; from hbc import database; "
+    check = ("import glob; from hbc.records import database; "
              "database.connect(sorted(glob.glob('results/trials/**/*.parquet', recursive=True)), "
              "sorted(glob.glob('results/frames/**/*.parquet', recursive=True)))")
     r = timed([py, "-c", check], out)
@@ -232,7 +232,7 @@ def main():
     files = write_plan(out)
     # what every `hbc query` adds: each shard file's footer against the plan, and the marks of
     # the files already checked whole (the first row read them)
-    plan_check = ("from hbc import database; f = database.result_files('results'); "
+    plan_check = ("from hbc.records import database; f = database.result_files('results'); "
                   "[database.verify(f.paths(k)) for k in ('trials', 'frames', 'muscles')]")
     r = timed([py, "-c", plan_check], out)
     rows.append({"what": f"study plan and marks of {files} shard files", **r})

@@ -101,9 +101,11 @@ def test_c3d_reads_back_as_recorded(exported):
     (["{tmp}/missing.parquet", "--out", "{tmp}/x"], "no such file"),
     (["nosuch", "--results", "{tmp}/empty", "--out", "{tmp}/x"], "no trials shards"),
     (["{trial}", "--out", "{trial}"], "it is a file"),
+    (["{tmp}/lonely.parquet", "--out", "{tmp}/x"], "no frames file beside it"),
 ])
 def test_bad_requests_say_why_and_write_nothing(exported, tmp_path, capsys, args, message):
     trial = exported[0].parent.parent / "trial.parquet"
+    (tmp_path / "lonely.parquet").write_bytes(trial.read_bytes())
     args = [a.format(tmp=tmp_path, trial=trial) for a in args]
     assert main(["export", *args]) == 2
     err = capsys.readouterr().err.strip().splitlines()

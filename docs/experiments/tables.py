@@ -133,6 +133,51 @@ def claims(name: str, keep=lambda r: True) -> str:
     return table(header, rows)
 
 
+def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[float, float]]) -> str:
+    """Push-recovery curves with and without the device, fitted again from their trial rows
+    (hbc.analysis.push_curve.fit_curves): per direction and pooled, each threshold and the
+    shift with their 95 % intervals, the shift's own Wald p and the likelihood-ratio p of the
+    device terms, and the trials paired by seed and level (exact McNemar). impulses: each
+    direction's range of levels in the curve."""
+    from scipy import stats
+
+    from hbc.analysis.push_curve import fit_curves
+
+    trials = []
+    for direction in directions:
+        low, high = impulses[direction]
+        for r in read(pattern.format(direction=direction)):
+            if not low <= num(r["impulse"]) <= high:
+                continue
+            trials.append({"direction": direction, "device": r["device"], "level": int(r["level"]),
+                           "impulse": num(r["impulse"]), "seed": r["seed"], "stood": r["stood"] == "true"})
+    fits = {(f["direction"], f["device"]): f for f in fit_curves(trials)}
+
+    def threshold(f):
+        return f"{f['threshold']:.1f} [{f['ci_low']:.1f}, {f['ci_high']:.1f}]".replace("-", "−")
+
+    def signed(x):
+        return f"{x:+.1f}".replace("-", "−")
+
+    rows = []
+    for direction in directions + ["all"]:
+        chosen = [t for t in trials if direction in ("all", t["direction"])]
+        outcome = {(t["direction"], t["seed"], t["level"], t["device"] != "none"): t["stood"] for t in chosen}
+        pairs = [(outcome[k], outcome[k[:3] + (False,)]) for k in outcome if k[3] and k[:3] + (False,) in outcome]
+        saved = sum(w and not wo for w, wo in pairs)
+        lost = sum(wo and not w for w, wo in pairs)
+        mcnemar = stats.binomtest(saved, saved + lost).pvalue if saved + lost else math.nan
+        device = next(d for (dd, d) in fits if dd == direction and d not in ("none", "shift"))
+        shift = fits[(direction, "shift")]
+        rows.append(["the trials pooled" if direction == "all" else direction, threshold(fits[(direction, "none")]),
+                     threshold(fits[(direction, device)]),
+                     f"{signed(shift['threshold'])} [{signed(shift['ci_low'])}, {signed(shift['ci_high'])}]",
+                     p_value(shift["p_value"]), p_value(shift["device_terms_p_value"]), f"{saved} / {lost}",
+                     p_value(mcnemar), str(shift["trials"])])
+    return table(["direction", "threshold without, N·s", "with", "shift", "shift's p (Wald)",
+                  "device terms' p (likelihood ratio)", "saved / lost", "McNemar", "trials"], rows)
+
+
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
         "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
@@ -143,6 +188,9 @@ TABLES = {
     "claims_myofullbody_40pairs": lambda: claims("claims_myofullbody_40pairs.csv"),
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
+    "push_curves_defaults_three_directions": lambda: push_curves(
+        "push_curve_myofullbody_defaults_{direction}_20seeds_trials.csv", ["forward", "left", "backward"],
+        {"forward": (13, 28), "left": (15, 25), "backward": (22, 34)}),
 }
 
 

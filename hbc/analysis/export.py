@@ -26,7 +26,7 @@ import numpy as np
 
 from hbc.core.errors import HbcError
 from hbc.model.build import build
-from hbc.records.tables import GROUND_REACTION_COLUMNS, atomic_writes, file_metadata, frames_path, metadata, read_table
+from hbc.records.tables import GROUND_REACTION_COLUMNS, atomic_writes, file_metadata, frames_path, read_table
 
 FORMATS = ("opensim", "c3d")
 OPENSIM_FILES = ("coordinates.mot", "activations.sto", "excitations.sto", "muscle_forces.sto",
@@ -97,7 +97,9 @@ def load_recorded(trial_id: str, trials_files, frames_files) -> RecordedTrial:
 def simulate_output(path: Path) -> tuple[list, list]:
     """The trials and frames files of an `hbc simulate` output, checked to be one run's."""
     frames = frames_path(path)
-    ids = [metadata(read_table(p)).get("record_id") for p in (path, frames)]
+    if not frames.is_file():
+        raise HbcError(f"export: {path} has no frames file beside it ({frames.name})")
+    ids = [file_metadata(p).get("record_id") for p in (path, frames)]
     if ids[0] != ids[1]:
         raise HbcError(f"{path} and {frames.name} are not from the same run (record ids {ids[0]} and "
                        f"{ids[1]}): simulate the trial again")

@@ -167,17 +167,21 @@ def study_posturography(con, sql_path, settle: float, forward):
 
 def examples(con, sql_path, settle: float, forward, rows: list[dict]) -> list[dict]:
     """For the stabilogram figure: each condition's representative trial, its CoP and CoM in
-    mm from their means (AP, ML) against time, and its measures."""
+    mm from their means (AP, ML) against time, and its measures. The frames of all of them
+    come in one query (one pass over the frames files)."""
+    picked = {condition: representative(rows, condition) for condition in dict.fromkeys(r["condition"] for r in rows)}
+    chosen = [row for row in picked.values() if row is not None]
+    onsets = dict(con.sql("SELECT trial_id, fall_onset_time FROM trials WHERE list_contains($ids, trial_id)",
+                          params={"ids": [r["trial_id"] for r in chosen]}).fetchall()) if chosen else {}
+    keys = [{"trial_id": r["trial_id"], "fall_onset_time": onsets[r["trial_id"]]} for r in chosen]
+    frames = _stretch_frames(con, sql_path, settle, keys) if chosen else None
     out = []
-    for condition in dict.fromkeys(r["condition"] for r in rows):
-        row = representative(rows, condition)
+    for condition, row in picked.items():
         if row is None:
             out.append({"condition": condition, "trial_id": "", "time": np.zeros(0), "cop": np.zeros((0, 2)),
                         "com": np.zeros((0, 2)), "measures": {}})
             continue
-        onset = con.sql("SELECT fall_onset_time FROM trials WHERE trial_id = $id",
-                        params={"id": row["trial_id"]}).fetchall()
-        f = _stretch_frames(con, sql_path, settle, [{"trial_id": row["trial_id"], "fall_onset_time": onset[0][0]}])
+        f = frames.filter(pl.col("k") == chosen.index(row))
         ok = np.isfinite(f["cop_x"].to_numpy().astype(float))
         t = f["time"].to_numpy().astype(float)[ok]
         series = {s: in_body_axes(f[f"{s}_x"].to_numpy()[ok], f[f"{s}_y"].to_numpy()[ok], forward) for s in SIGNALS}
