@@ -178,6 +178,31 @@ def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[f
                   "device terms' p (likelihood ratio)", "saved / lost", "McNemar", "trials"], rows)
 
 
+def long_standing(name: str, arms: dict[str, str]) -> str:
+    """60 s standing per arm of benchmarks/standing_drift.py's rows: how many stood, the fall
+    onsets, and how far the pelvis turned, the hips rotated and the stance spread."""
+    rows = []
+    for label, settings in arms.items():
+        trials = [r for r in read(name) if r["settings"] == settings]
+        onsets = [num(r["onset"]) for r in trials if r["outcome"] == "fell"]
+        yaw = [num(r["yaw_max_deg"]) for r in trials]
+        past = [num(r["yaw_past_bound_s"]) for r in trials if math.isfinite(num(r["yaw_past_bound_s"]))]
+
+        def med(values, digits=0):
+            return f"{statistics.median(values):.{digits}f}" if values else "–"
+
+        rows.append([label, f"**{sum(r['outcome'] != 'fell' for r in trials)} of {len(trials)}**",
+                     f"{med(onsets, 1)} s ({min(onsets):.1f}-{max(onsets):.1f})" if onsets else "–",
+                     f"{med(yaw)}° ({min(yaw):.0f}-{max(yaw):.0f})", f"{med(past, 1)} s",
+                     f"{med([num(r['hip_rotation_max_deg']) for r in trials])}°",
+                     f"{med([num(r['stance_1s_mm']) for r in trials])} → {med([num(r['stance_max_mm']) for r in trials])} mm "
+                     f"(largest {max(num(r['stance_max_mm']) for r in trials):.0f})",
+                     f"{med([num(r['heels_off_pct']) for r in trials])} %"])
+    return table(["settings", "stood 60 s", "fall onset, median (range)", "pelvis yaw, largest (median; range)",
+                  "yaw past 20° at (median)", "hip rotation off q_ref, largest (median)",
+                  "stance at 1 s → largest (median)", "heels off the ground (median)"], rows)
+
+
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
         "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
@@ -188,6 +213,9 @@ TABLES = {
     "claims_myofullbody_40pairs": lambda: claims("claims_myofullbody_40pairs.csv"),
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
+    "long_standing_myofullbody_60s_horizons": lambda: long_standing("long_standing_myofullbody_60s.csv", {
+        "the defaults then (0.6 s + terminal 0.2 s)": "today's defaults (0.6 s + terminal 0.2 s)",
+        "0.8 s horizon, no terminal term": "planner.horizon=0.8 planner.terminal_time=0"}),
     "push_curves_defaults_three_directions": lambda: push_curves(
         "push_curve_myofullbody_defaults_{direction}_20seeds_trials.csv", ["forward", "left", "backward"],
         {"forward": (13, 28), "left": (15, 25), "backward": (22, 34)}),
