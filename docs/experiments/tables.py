@@ -115,6 +115,28 @@ def contact_arms(summary_file: str, rows_file: str | None, arms: dict[str, str])
     return table(header, rows)
 
 
+def posture_arms(summary_file: str, rows_file: str, arms: dict[str, str]) -> str:
+    """Posture arms on one contact: per arm its standing, the pelvis tilt paired against the
+    first arm, the joints' medians, the slip and the speed."""
+    summaries = arm_summaries(summary_file)
+    mm = lambda x: value(x, 1000.0)  # noqa: E731
+    reference = next(iter(arms))
+    header = ["arm", "stood", "quiet", "pelvis tilt, ° (median)", f"paired vs {reference}",
+              "hip flexion, ° (median)", f"paired vs {reference}", "knee, ° (median)", "lumbar, ° (median)",
+              "settled slip, mm", "heels down, share", "CPU s a trial", f"speed vs {reference}"]
+    rows = []
+    for label, arm in arms.items():
+        s = summaries[arm]
+        first = next(iter(s.values()))
+        rows.append([label, f"{first['stood']}/{first['trials']}", first["quiet"],
+                     median_range(s, "pelvis_tilt_median_deg", value), paired(s, "pelvis_tilt_median_deg", value),
+                     median_range(s, "hip_flexion_median_deg", value), paired(s, "hip_flexion_median_deg", value),
+                     median_range(s, "knee_median_deg", value), median_range(s, "lumbar_median_deg", value),
+                     median_range(s, "settled_foot_slip", mm), median_range(s, "heels_down_share", share),
+                     cpu_seconds(rows_file, arm), f"{num(first['speed_ratio']):.2f}"])
+    return table(header, rows)
+
+
 def claims(name: str, keep=lambda r: True) -> str:
     """A claims table (hbc/analysis/claims.py's columns) as the experiment entries show it."""
     header = ["#", "claim", "compared", "value a / b", "effect [95 % CI]", "test, p", "n (paired)",
@@ -210,6 +232,11 @@ TABLES = {
     "feet_ms-human-700_5s": lambda: contact_arms(
         "contact_quiet_standing_ms-human-700_5s_summary.csv", "contact_quiet_standing_ms-human-700_5s.csv",
         {"A": "defaults", "C": "cone=elliptic impratio=100 feet_condim=4"}),
+    "posture_pelvis_tilt_myofullbody_5s": lambda: posture_arms(
+        "posture_pelvis_tilt_myofullbody_5s_summary.csv", "posture_pelvis_tilt_myofullbody_5s.csv",
+        {"C": "cone=elliptic impratio=100 feet_condim=4",
+         "E": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=300",
+         "F": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=3000"}),
     "claims_myofullbody_40pairs": lambda: claims("claims_myofullbody_40pairs.csv"),
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
