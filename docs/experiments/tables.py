@@ -202,10 +202,11 @@ def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[f
 
 def long_standing(name: str, arms: dict[str, str]) -> str:
     """60 s standing per arm of benchmarks/standing_drift.py's rows: how many stood, the fall
-    onsets, and how far the pelvis turned, the hips rotated and the stance spread."""
+    onsets, and how far the pelvis turned, the hips rotated and the stance spread. arms: each
+    label and a part of its rows' `settings` that no other arm's has."""
     rows = []
     for label, settings in arms.items():
-        trials = [r for r in read(name) if r["settings"] == settings]
+        trials = [r for r in read(name) if settings in r["settings"]]
         onsets = [num(r["onset"]) for r in trials if r["outcome"] == "fell"]
         yaw = [num(r["yaw_max_deg"]) for r in trials]
         past = [num(r["yaw_past_bound_s"]) for r in trials if math.isfinite(num(r["yaw_past_bound_s"]))]
@@ -241,7 +242,7 @@ TABLES = {
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
     "long_standing_myofullbody_60s_horizons": lambda: long_standing("long_standing_myofullbody_60s.csv", {
-        "the defaults then (0.6 s + terminal 0.2 s)": "today's defaults (0.6 s + terminal 0.2 s)",
+        "the defaults then (0.6 s + terminal 0.2 s)": "defaults (0.6 s + terminal 0.2 s)",
         "0.8 s horizon, no terminal term": "planner.horizon=0.8 planner.terminal_time=0"}),
     "push_curves_defaults_three_directions": lambda: push_curves(
         "push_curve_myofullbody_defaults_{direction}_20seeds_trials.csv", ["forward", "left", "backward"],
