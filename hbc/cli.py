@@ -104,66 +104,11 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _export(args) -> None:
-    from pathlib import Path
+    from hbc.analysis.export import export_requests, export_trials
 
-    from hbc.analysis.export import export_trials, simulate_output
-    from hbc.records.database import query, result_files
-    from hbc.records.tables import writable
-
-    if not args.trials and not args.query:
-        raise HbcError("export: name trials (ids or hbc simulate outputs) or give --query SQL")
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise HbcError(f"--out {out}: it is a file, not a folder")
-    writable(out / "trial")
-    picked = [t for t in args.trials if not t.endswith(".parquet")]
-    if args.query:
-        found = {}
-
-        def collect(relation):
-            if "trial_id" not in relation.columns:
-                raise HbcError(f"export: the query has no trial_id column (its columns: {', '.join(relation.columns)})")
-            found["ids"] = [str(i) for i in relation.pl()["trial_id"].to_list() if i is not None]
-
-        query(args.query, args.results, collect, partial=args.partial)
-        if not found.get("ids"):
-            raise HbcError("export: the query picked no trial")
-        picked += [i for i in dict.fromkeys(found["ids"]) if i not in picked]
-    requests = []
-    for path in (Path(t) for t in args.trials if t.endswith(".parquet")):
-        if not path.is_file():
-            raise HbcError(f"export: no such file {path}")
-        trials_files, frames_files = simulate_output(path)
-        requests.append((read_trial_id(path), trials_files, frames_files))
-    if picked:
-        files = result_files(args.results, args.partial)
-        known = set()
-        for trials_file in files.paths("trials"):
-            known |= set(read_trial_ids(trials_file))
-        unknown = [t for t in picked if t not in known]
-        if unknown:
-            where = "" if Path(args.results) == Path("results") else f" --results {args.results}"
-            raise HbcError(f"export: no trial {unknown[0]!r} under {args.results} (list them: hbc query{where} "
-                           "\"SELECT trial_id FROM trials\")")
-        frames = set(files.paths("frames"))
-        pairs = [(p, files.results / "frames" / p.relative_to(files.results / "trials")) for p in files.paths("trials")]
-        pairs = [(p, f) for p, f in pairs if f in frames]
-        requests += [(t, [p for p, _ in pairs], [f for _, f in pairs]) for t in picked]
+    requests, out = export_requests(args.trials, args.query, args.out, args.results, args.partial)
     export_trials(requests, out, tuple(args.format), args.model_path, args.profile,
                   progress=lambda k, n, trial, folder: print(f"{k}/{n} {trial} -> {folder}", flush=True))
-
-
-def read_trial_ids(path) -> list[str]:
-    from hbc.records.tables import read_table
-
-    return [str(i) for i in read_table(path).column("trial_id").to_pylist()]
-
-
-def read_trial_id(path) -> str:
-    ids = read_trial_ids(path)
-    if not ids:
-        raise HbcError(f"export: {path} holds no trial")
-    return ids[0]
 
 
 def _render(args) -> None:

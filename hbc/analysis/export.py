@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import re
+import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -301,6 +302,63 @@ def c3d_write(trial: RecordedTrial, model):
         c3d.write(named)
         os.replace(named, tmp)
     return write
+
+
+def _trial_ids(path) -> list[str]:
+    import pyarrow.parquet as pq
+
+    return [str(i) for i in pq.read_table(path, columns=["trial_id"]).column("trial_id").to_pylist()]
+
+
+def export_requests(names: list[str], sql: str | None, out, results, partial: bool = False) -> tuple[list, Path]:
+    """What `hbc export` was asked for, checked before anything is written: (trial id, its
+    trials files, its frames files) per trial, from `hbc simulate` outputs (names ending
+    .parquet), trial ids under the results folder, and the trial_id column of a query over
+    its views; and the output folder."""
+    from hbc.records.database import query, result_files
+    from hbc.records.tables import writable
+
+    if not names and not sql:
+        raise HbcError("export: name trials (ids or hbc simulate outputs) or give --query SQL")
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise HbcError(f"--out {out}: it is a file, not a folder")
+    writable(out / "trial")
+    picked = [t for t in names if not t.endswith(".parquet")]
+    if sql:
+        found = {}
+
+        def collect(relation):
+            if "trial_id" not in relation.columns:
+                raise HbcError(f"export: the query has no trial_id column (its columns: {', '.join(relation.columns)})")
+            found["ids"] = [str(i) for i in relation.pl()["trial_id"].to_list() if i is not None]
+
+        query(sql, results, collect, partial=partial)
+        if not found.get("ids"):
+            raise HbcError("export: the query picked no trial")
+        picked += [i for i in dict.fromkeys(found["ids"]) if i not in picked]
+    requests = []
+    for path in (Path(t) for t in names if t.endswith(".parquet")):
+        if not path.is_file():
+            raise HbcError(f"export: no such file {path}")
+        trials_files, frames_files = simulate_output(path)
+        ids = _trial_ids(path)
+        if not ids:
+            raise HbcError(f"export: {path} holds no trial")
+        requests.append((ids[0], trials_files, frames_files))
+    if picked:
+        files = result_files(results, partial)
+        known = {i for trials_file in files.paths("trials") for i in _trial_ids(trials_file)}
+        unknown = [t for t in picked if t not in known]
+        if unknown:
+            where = "" if Path(results) == Path("results") else f" --results {shlex.quote(str(results))}"
+            raise HbcError(f"export: no trial {unknown[0]!r} under {results} (list them: hbc query{where} "
+                           "\"SELECT trial_id FROM trials\")")
+        frames = set(files.paths("frames"))
+        pairs = [(p, files.results / "frames" / p.relative_to(files.results / "trials")) for p in files.paths("trials")]
+        pairs = [(p, f) for p, f in pairs if f in frames]
+        requests += [(t, [p for p, _ in pairs], [f for _, f in pairs]) for t in picked]
+    return requests, out
 
 
 def export_trials(trials: list[tuple[str, list, list]], out: Path, formats=FORMATS, model_path=None,
