@@ -88,8 +88,8 @@ def arm_summaries(name: str) -> dict[str, dict[str, dict]]:
     return out
 
 
-def cpu_seconds(name: str, arm: str) -> str:
-    rows = [r for r in read(name) if (" ".join(x for x in (r["contact"], r["settings"]) if x) or "defaults") == arm]
+def cpu_seconds(names: str | tuple[str, ...], arm: str) -> str:
+    rows = [r for name in ((names,) if isinstance(names, str) else names) for r in read(name) if (" ".join(x for x in (r["contact"], r["settings"]) if x) or "defaults") == arm]
     cpu = [num(r["cpu_s"]) for r in rows]
     return f"{statistics.median(cpu):.0f} ({min(cpu):.0f}–{max(cpu):.0f})" if cpu else "–"
 
@@ -238,6 +238,12 @@ TABLES = {
         {"C": "cone=elliptic impratio=100 feet_condim=4",
          "E": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=300",
          "F": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=3000"}),
+    "posture_screen2_myofullbody_5s": lambda: posture_arms(
+        "posture_screen2_myofullbody_5s_summary.csv",
+        ("posture_pelvis_tilt_myofullbody_5s.csv", "posture_screen2_myofullbody_5s.csv"),
+        {"C": "cone=elliptic impratio=100 feet_condim=4",
+         "G": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000",
+         "H": "cone=elliptic impratio=100 feet_condim=4 controller.kp=6000"}),
     "claims_myofullbody_40pairs": lambda: claims("claims_myofullbody_40pairs.csv"),
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
