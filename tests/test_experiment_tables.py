@@ -1,18 +1,13 @@
 """The experiment entries' generated result tables are what docs/experiments/tables.py makes
 of the committed rows; a table edited by hand, or rows changed under it, is found."""
 
-import importlib.util
-
 import pytest
 
-from workflow_util import ROOT
+from workflow_util import ROOT, load_script
 
 
 def tables_module():
-    spec = importlib.util.spec_from_file_location("tables", ROOT / "docs/experiments/tables.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("docs/experiments/tables.py")
 
 
 def test_every_generated_table_is_what_its_rows_give():

@@ -1,17 +1,13 @@
 """docs/findings.md is what docs/findings.py makes of the committed rows, names every paper
 finding, and the README points to it near its top."""
 
-import importlib.util
 import re
 
-from workflow_util import ROOT
+from workflow_util import ROOT, load_script
 
 
 def findings_module():
-    spec = importlib.util.spec_from_file_location("findings", ROOT / "docs/findings.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("docs/findings.py")
 
 
 def test_the_findings_page_is_generated_from_the_committed_rows():

@@ -1,5 +1,6 @@
 """Running the workflow in a copy of the repository, for the workflow, SLURM and fault tests."""
 
+import importlib.util
 import shutil
 import subprocess
 import sys
@@ -11,6 +12,15 @@ from polars.testing import assert_frame_equal
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 WORKFLOW_FILES = ("Snakefile", "workflow", "config", "data", "envs", "cluster")
+
+
+def load_script(relative: str):
+    """A script of the repository that is not a package module (docs/findings.py, say), imported."""
+    path = ROOT / relative
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def copy_workflow(dest: Path) -> Path:
