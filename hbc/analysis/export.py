@@ -27,7 +27,14 @@ import numpy as np
 
 from hbc.core.errors import HbcError
 from hbc.model.build import build
-from hbc.records.tables import GROUND_REACTION_COLUMNS, atomic_writes, file_metadata, frames_path, read_table
+from hbc.records.tables import (
+    GROUND_REACTION_COLUMNS,
+    atomic_writes,
+    file_metadata,
+    frames_path,
+    list_matrix,
+    read_table,
+)
 
 FORMATS = ("opensim", "c3d")
 OPENSIM_FILES = ("coordinates.mot", "activations.sto", "excitations.sto", "muscle_forces.sto",
@@ -61,14 +68,14 @@ def _uniform(frames: dict) -> dict:
     return frames
 
 
-def _arrays(table) -> dict:
+def _arrays(table, where) -> dict:
     import pyarrow as pa
 
     out = {}
     for name in FRAME_COLUMNS:
         column = table.column(name)
         if pa.types.is_list(column.type):
-            out[name] = np.array(column.to_pylist(), dtype=float)
+            out[name] = list_matrix(column, len(column[0]), f"{where}: {name} lists")
         else:
             out[name] = np.asarray(column.to_numpy(zero_copy_only=False), dtype=float)
     return out
@@ -91,7 +98,8 @@ def load_recorded(trial_id: str, trials_files, frames_files) -> RecordedTrial:
                                "(written by an older hbc: simulate it again)")
             if not frames.num_rows:
                 raise HbcError(f"trial {trial_id!r} has no frames in {frames_file}")
-            return RecordedTrial(match.to_pylist()[0], _uniform(_arrays(frames)), file_metadata(frames_file))
+            return RecordedTrial(match.to_pylist()[0], _uniform(_arrays(frames, frames_file)),
+                                 file_metadata(frames_file))
     raise HbcError(f"no trial {trial_id!r}")
 
 

@@ -22,9 +22,8 @@ import json
 import numpy as np
 import pyarrow as pa
 
-from hbc.core.errors import HbcError
 from hbc.records.database import run_sql_file
-from hbc.records.tables import file_metadata, read_table, with_metadata
+from hbc.records.tables import file_metadata, list_matrix, read_table, with_metadata
 
 PERIODS = ("standing", "before_fall")
 PUSH_PERIODS = ("before_push", "after_push")  # trials with a push only
@@ -37,14 +36,6 @@ SCHEMA = pa.schema([
     ("mean_activation", pa.float64()),
     ("rms_activation", pa.float64()),  # sqrt(mean activation²), the EMG-like measure
 ])
-
-
-def _matrix(column: pa.ChunkedArray, width: int, path) -> np.ndarray:
-    """A list column of equal-length lists as a (frames, width) float64 array."""
-    lists = column.combine_chunks()
-    if len(lists) and not (np.diff(lists.offsets.to_numpy()) == width).all():
-        raise HbcError(f"{path}: muscle lists are not all {width} long")
-    return lists.flatten().to_numpy(zero_copy_only=False).astype(np.float64).reshape(len(lists), width)
 
 
 def first_push(condition_changes: str | None) -> float | None:
@@ -62,8 +53,8 @@ def shard_means(trials_path, frames_path, settle: float) -> pa.Table:
     frames = read_table(frames_path).select(["trial_id", "time", "muscle_force", "activation"])
     ids = frames["trial_id"].to_numpy(zero_copy_only=False)
     time = frames["time"].to_numpy()
-    force = np.abs(_matrix(frames["muscle_force"], len(muscles), frames_path))
-    activation = np.abs(_matrix(frames["activation"], len(muscles), frames_path))
+    force = np.abs(list_matrix(frames["muscle_force"], len(muscles), f"{frames_path}: muscle lists"))
+    activation = np.abs(list_matrix(frames["activation"], len(muscles), f"{frames_path}: muscle lists"))
     columns = {name: [] for name in SCHEMA.names}
     for trial in trials:
         onset = trial["fall_onset_time"]

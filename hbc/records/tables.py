@@ -100,6 +100,15 @@ def rounded_mantissa(values, bits: int = MUSCLE_MANTISSA_BITS) -> np.ndarray:
     return ((u + np.uint32(1 << (drop - 1))) & np.uint32((0xFFFFFFFF << drop) & 0xFFFFFFFF)).view(np.float32)
 
 
+def list_matrix(column: pa.ChunkedArray, width: int, what: str) -> np.ndarray:
+    """A list column of equal-length lists as a (rows, width) float64 array; an HbcError
+    naming `what` (e.g. "FILE: muscle lists") where a list has another length."""
+    lists = column.combine_chunks()
+    if len(lists) and not (np.diff(lists.offsets.to_numpy()) == width).all():
+        raise HbcError(f"{what} are not all {width} long")
+    return lists.flatten().to_numpy(zero_copy_only=False).astype(np.float64).reshape(len(lists), width)
+
+
 def frames_path(out: str | os.PathLike) -> Path:
     """trial.parquet -> trial.frames.parquet"""
     p = Path(out)
