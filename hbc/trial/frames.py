@@ -14,7 +14,7 @@ from hbc.model.device import exo_actuators
 from hbc.model.mujoco_tools import muscle_actuators
 from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local
 from hbc.model.profile import Profile
-from hbc.trial.ground_reaction import foot_reactions, foot_sides
+from hbc.trial.ground_reaction import floor_wrenches, foot_reactions, foot_sides
 from hbc.trial.impacts import forces_per_body, ground_hits
 from hbc.trial.joint_moments import JointMoments
 
@@ -118,12 +118,13 @@ class FrameRecorder:
         contacts = ground_contacts(model, data, profile)
         hull, in_contact = support_polygon(profile, frames.support_points[-1], contacts, model)
         frames.contacts.append(contacts)
-        frames.ground_reaction.append(foot_reactions(model, data, self.foot_side))
+        floor = floor_wrenches(model, data)  # read once: the ground reaction and the joint moments use it
+        frames.ground_reaction.append(foot_reactions(model, data, self.foot_side, floor))
         frames.points_in_contact.append(in_contact)
         frames.support_centroid.append(support.centroid(hull) if len(hull) else np.full(2, np.nan))
         frames.com_inside.append(support.contains(hull, frames.com[-1][:2]))
         frames.muscle_force.append(data.actuator_force[self.muscles].astype(np.float32))
-        muscle, net = self.joint_moments(data, frames.qvel[-1])
+        muscle, net = self.joint_moments(data, frames.qvel[-1], floor)
         frames.joint_moment_muscle.append(muscle.astype(np.float32))
         frames.joint_moment_net.append(net.astype(np.float32))
         if self.exo_ids is not None:

@@ -36,13 +36,19 @@ def contact_wrenches(model: mujoco.MjModel, data: mujoco.MjData, contacts) -> tu
             sign * np.einsum("nji,nj->ni", frames, local[:, 3:]))
 
 
-def foot_reactions(model: mujoco.MjModel, data: mujoco.MjData, foot_side: np.ndarray) -> np.ndarray:
-    """(3, 6) the right foot's, the left foot's and both feet's COMPONENTS. foot_side: every
-    body's index in SIDES, -1 off the feet (foot_sides). A foot off the floor has zero force
-    and a NaN centre of pressure."""
+def floor_wrenches(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, ...]:
+    """Every body–floor contact: its body, the floor's force and torque on it (world axes)
+    and the contact's position."""
     hit, bodies = ground_hits(model, data)
     forces, torques = contact_wrenches(model, data, hit)
-    positions = data.contact.pos[hit] if len(hit) else np.zeros((0, 3))
+    return bodies, forces, torques, data.contact.pos[hit] if len(hit) else np.zeros((0, 3))
+
+
+def foot_reactions(model: mujoco.MjModel, data: mujoco.MjData, foot_side: np.ndarray, floor=None) -> np.ndarray:
+    """(3, 6) the right foot's, the left foot's and both feet's COMPONENTS. foot_side: every
+    body's index in SIDES, -1 off the feet (foot_sides); floor: the frame's floor_wrenches,
+    where already read. A foot off the floor has zero force and a NaN centre of pressure."""
+    bodies, forces, torques, positions = floor if floor is not None else floor_wrenches(model, data)
     out = np.full((3, 6), np.nan)
     side = foot_side[bodies]
     for row, mask in enumerate((side == 0, side == 1, side >= 0)):

@@ -21,8 +21,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from hbc.trial.ground_reaction import contact_wrenches
-from hbc.trial.impacts import ground_hits
+from hbc.trial.ground_reaction import floor_wrenches
 
 
 class JointMoments:
@@ -41,8 +40,9 @@ class JointMoments:
             out[columns] -= data.actuator_moment[start:start + count] * data.actuator_force[i]
         return out
 
-    def net(self, data: mujoco.MjData, frame_qvel: np.ndarray) -> np.ndarray:
-        """M(q)·q̈ + c(q, q̇) − Jᵀ·f_ext of the frame (see the module's text)."""
+    def net(self, data: mujoco.MjData, frame_qvel: np.ndarray, floor=None) -> np.ndarray:
+        """M(q)·q̈ + c(q, q̇) − Jᵀ·f_ext of the frame (see the module's text); floor: its
+        floor_wrenches, where already read."""
         model = self.model
         integrated = data.qvel.copy()
         data.qvel[:] = frame_qvel
@@ -52,17 +52,14 @@ class JointMoments:
             data.qvel[:] = integrated
         total = self.bias + model.dof_armature * data.qacc
         self.external[:] = 0.0
-        hit, bodies = ground_hits(model, data)
-        if len(hit):
-            forces, torques = contact_wrenches(model, data, hit)
-            positions = data.contact.pos[hit]
-            for force, torque, point, body in zip(forces, torques, positions, bodies):
-                mujoco.mj_applyFT(model, data, force, torque, point, int(body), self.external)
+        bodies, forces, torques, positions = floor if floor is not None else floor_wrenches(model, data)
+        for force, torque, point, body in zip(forces, torques, positions, bodies):
+            mujoco.mj_applyFT(model, data, force, torque, point, int(body), self.external)
         pushed = np.flatnonzero(np.any(data.xfrc_applied != 0.0, axis=1))
         for body in pushed:
             mujoco.mj_applyFT(model, data, data.xfrc_applied[body, :3], data.xfrc_applied[body, 3:],
                               data.xipos[body], int(body), self.external)
         return total - self.external
 
-    def __call__(self, data: mujoco.MjData, frame_qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return self.muscle(data), self.net(data, frame_qvel)
+    def __call__(self, data: mujoco.MjData, frame_qvel: np.ndarray, floor=None) -> tuple[np.ndarray, np.ndarray]:
+        return self.muscle(data), self.net(data, frame_qvel, floor)
