@@ -200,6 +200,54 @@ def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[f
                   "device terms' p (likelihood ratio)", "saved / lost", "McNemar", "trials"], rows)
 
 
+def push_trials(name: str) -> list[dict]:
+    """A push curve's trial rows as (device, impulse, seed, stood): the rows' own columns, or
+    for older files the condition's name (curve_<device>_<direction>_<level>, "off" for none)
+    and the impulse of its level from the levels file."""
+    out = []
+    levels = {(r["direction"], r["level"], r["device"]): num(r["impulse"]) for r in read(f"{name}_levels.csv")}
+    for r in read(f"{name}_trials.csv"):
+        if "impulse" in r:
+            out.append({"device": r["device"], "impulse": num(r["impulse"]), "seed": r["seed"],
+                        "stood": r["stood"] == "true"})
+            continue
+        _, device, direction, level = r["condition"].split("_")
+        device = "none" if device == "off" else device
+        out.append({"device": device, "impulse": levels[(direction, level, device)], "seed": r["seed"],
+                    "stood": r["outcome"] in ("stood", "quiet")})
+    return out
+
+
+def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf)) -> str:
+    """Per push level of a curve (docs/measurements/<name>_trials.csv): how many stood without
+    and with the device, each with its Wilson 95 % interval, and the trials paired by seed
+    (saved / lost by the device, exact McNemar); the levels pooled last."""
+    from scipy import stats
+
+    from hbc.analysis.statistics import wilson
+
+    trials = [t for t in push_trials(name) if impulses[0] <= t["impulse"] <= impulses[1]]
+
+    def rate(chosen):
+        w = wilson(sum(t["stood"] for t in chosen), len(chosen))
+        return f"{sum(t['stood'] for t in chosen)} of {len(chosen)}", f"{w['ci_low']:.2f}-{w['ci_high']:.2f}"
+
+    rows = []
+    for impulse in sorted({t["impulse"] for t in trials}) + [None]:
+        chosen = [t for t in trials if impulse is None or t["impulse"] == impulse]
+        without = {(t["impulse"], t["seed"]): t["stood"] for t in chosen if t["device"] == "none"}
+        with_device = {(t["impulse"], t["seed"]): t["stood"] for t in chosen if t["device"] != "none"}
+        pairs = [(with_device[k], without[k]) for k in with_device if k in without]
+        saved = sum(w and not wo for w, wo in pairs)
+        lost = sum(wo and not w for w, wo in pairs)
+        mcnemar = stats.binomtest(saved, saved + lost).pvalue if saved + lost else 1.0
+        rows.append(["all" if impulse is None else f"{impulse:g} N·s",
+                     *rate([t for t in chosen if t["device"] == "none"]),
+                     *rate([t for t in chosen if t["device"] != "none"]), f"{saved} / {lost}", p_value(mcnemar)])
+    return table(["impulse", "no device stood", "Wilson 95 %", "exoskeleton stood", "Wilson 95 %",
+                  "saved / lost (paired)", "McNemar"], rows)
+
+
 def long_standing(name: str, arms: dict[str, str]) -> str:
     """60 s standing per arm of benchmarks/standing_drift.py's rows: how many stood, the fall
     onsets, and how far the pelvis turned, the hips rotated and the stance spread. arms: each
@@ -250,6 +298,13 @@ TABLES = {
     "long_standing_myofullbody_60s_horizons": lambda: long_standing("long_standing_myofullbody_60s.csv", {
         "the defaults then (0.6 s + terminal 0.2 s)": "defaults (0.6 s + terminal 0.2 s)",
         "0.8 s horizon, no terminal term": "planner.horizon=0.8 planner.terminal_time=0"}),
+    "push_levels_forward_20seeds": lambda: push_levels("push_curve_myofullbody_forward_20seeds"),
+    "push_levels_backward_high_10seeds": lambda: push_levels("push_curve_myofullbody_backward_high_10seeds"),
+    "push_levels_defaults_forward_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_forward_20seeds",
+                                                                (13, 28)),
+    "push_levels_ms-human-700_5seeds": lambda: push_levels("push_curve_ms-human-700_5seeds"),
+    "push_levels_defaults_left_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_left_20seeds"),
+    "push_levels_defaults_backward_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_backward_20seeds"),
     "push_curves_defaults_three_directions": lambda: push_curves(
         "push_curve_myofullbody_defaults_{direction}_20seeds_trials.csv", ["forward", "left", "backward"],
         {"forward": (13, 28), "left": (15, 25), "backward": (22, 34)}),
