@@ -29,7 +29,9 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     from hbc.trial.standing import COLUMNS
 
     with tempfile.TemporaryDirectory(prefix="hbc-contact-") as folder:  # read again when the controller is built
-        if contact:  # the model's profile with other contact settings
+        if contact == ("none",):  # the contact as the model file loads
+            profile_path = str(contact_variant(profile_path or model, None, folder))
+        elif contact:  # the model's profile with other contact settings
             changes = contact_changes(list(contact), load_profile_file(profile_path or model))
             profile_path = str(contact_variant(profile_path or model, changes, folder))
         setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
@@ -63,13 +65,16 @@ def main():
                     '\'{"push": {"times": [1.0], "force": 90, "duration": 0.2}}\' (default: healthy)')
     ap.add_argument("--profile", help="a profile YAML of your own (e.g. other contact settings)")
     ap.add_argument("--contact", action="append", default=[], metavar="KEY=VALUE",
-                    help="the profile's contact settings changed, e.g. cone=elliptic, impratio=100, feet_condim=4")
+                    help="the profile's contact settings changed, e.g. cone=elliptic, impratio=100, feet_condim=4; "
+                    "none: the contact as the model file loads")
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
     a = ap.parse_args()
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     if a.frames:
         os.makedirs(a.frames, exist_ok=True)
+    if "none" in a.contact and len(a.contact) > 1:
+        ap.error("--contact none takes no other --contact")
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames, tuple(a.contact)) for s in seeds]
