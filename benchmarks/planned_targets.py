@@ -5,8 +5,10 @@ python benchmarks/planned_targets.py --seeds 1,2 --duration 5 --set cost.pelvis_
 At each plan, the target of every planned joint (the mean the planner executes) and the
 joint's angle, both off the natural posture q_ref; a row per trial and planned joint with the
 medians after the settle time (degrees): `target_off_ref_deg`, `angle_off_ref_deg` and
-`angle_off_target_deg`. A posture the planner chooses shows in the first; one the body sinks
-into under its targets (a joint the low-level controller cannot hold) in the last.
+`angle_off_target_deg`, and the targets' median over the last second
+(`target_off_ref_last_second_deg`). A posture the planner chooses shows in the first; one the
+body sinks into under its targets (a joint the low-level controller cannot hold) in the
+third; targets that wander further over the trial in the last.
 """
 
 import argparse
@@ -53,12 +55,14 @@ def one(model, model_path, seed, duration, overrides, contact):
     angle = np.array([q for _, _, q in planned])
     ref = profile.q_ref[profile.planned_qpos]
     settled = time >= SETTLE_TIME
+    last = time >= time[-1] - 1.0
     rows = []
     for k, joint in enumerate(profile.planned_joints):
         rows.append({"model": model, "seed": seed, "duration": duration, "joint": joint,
                      "target_off_ref_deg": float(np.degrees(np.median(target[settled, k] - ref[k]))),
                      "angle_off_ref_deg": float(np.degrees(np.median(angle[settled, k] - ref[k]))),
                      "angle_off_target_deg": float(np.degrees(np.median(angle[settled, k] - target[settled, k]))),
+                     "target_off_ref_last_second_deg": float(np.degrees(np.median(target[last, k] - ref[k]))),
                      "plans": int(settled.sum()), "diverged": result.diverged,
                      "settings": " ".join(overrides), "contact": " ".join(contact)})
     return rows
