@@ -200,33 +200,38 @@ def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[f
                   "device terms' p (likelihood ratio)", "saved / lost", "McNemar", "trials"], rows)
 
 
-def push_trials(name: str) -> list[dict]:
+def push_trials(trials_file: str, levels_file: str) -> list[dict]:
     """A push curve's trial rows as (device, impulse, seed, stood): the rows' own columns, or
-    for older files the condition's name (curve_<device>_<direction>_<level>, "off" for none)
-    and the impulse of its level from the levels file."""
+    for older files and a study's trials the condition's name (curve_<device>_<direction>_<level>,
+    "off" for none; other conditions left out) and the impulse of its level from the levels file."""
     out = []
-    levels = {(r["direction"], r["level"], r["device"]): num(r["impulse"]) for r in read(f"{name}_levels.csv")}
-    for r in read(f"{name}_trials.csv"):
+    levels = {(r["direction"], r["level"], r["device"] == "none"): num(r["impulse"]) for r in read(levels_file)}
+    for r in read(trials_file):
         if "impulse" in r:
             out.append({"device": r["device"], "impulse": num(r["impulse"]), "seed": r["seed"],
                         "stood": r["stood"] == "true"})
             continue
+        if not r["condition"].startswith("curve_"):
+            continue
         _, device, direction, level = r["condition"].split("_")
         device = "none" if device == "off" else device
-        out.append({"device": device, "impulse": levels[(direction, level, device)], "seed": r["seed"],
+        out.append({"device": device, "impulse": levels[(direction, level, device == "none")], "seed": r["seed"],
                     "stood": r["outcome"] in ("stood", "quiet")})
     return out
 
 
-def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf)) -> str:
-    """Per push level of a curve (docs/measurements/<name>_trials.csv): how many stood without
+def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf), trials_file: str | None = None,
+                levels_file: str | None = None) -> str:
+    """Per push level of a curve (docs/measurements/<name>_trials.csv and _levels.csv, or the
+    files named): how many stood without
     and with the device, each with its Wilson 95 % interval, and the trials paired by seed
     (saved / lost by the device, exact McNemar); the levels pooled last."""
     from scipy import stats
 
     from hbc.analysis.statistics import wilson
 
-    trials = [t for t in push_trials(name) if impulses[0] <= t["impulse"] <= impulses[1]]
+    trials = [t for t in push_trials(trials_file or f"{name}_trials.csv", levels_file or f"{name}_levels.csv")
+              if impulses[0] <= t["impulse"] <= impulses[1]]
 
     def rate(chosen):
         w = wilson(sum(t["stood"] for t in chosen), len(chosen))
@@ -246,6 +251,41 @@ def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf)
                      *rate([t for t in chosen if t["device"] != "none"]), f"{saved} / {lost}", p_value(mcnemar)])
     return table(["impulse", "no device stood", "Wilson 95 %", "exoskeleton stood", "Wilson 95 %",
                   "saved / lost (paired)", "McNemar"], rows)
+
+
+def standing_arms(arms: dict[str, str]) -> str:
+    """Standing-rate arms of benchmarks/standing_rate.py (label -> rows file), paired by seed
+    against the first: how many stood with the Wilson 95 % interval, the seeds that fell, the
+    discordant seeds and exact McNemar p, the CPU seconds of a trial that stood (range) and the
+    mean simulated seconds per CPU second of those trials, as a ratio to the first arm's."""
+    from scipy import stats
+
+    from hbc.analysis.statistics import wilson
+
+    def stood(r):
+        return r["outcome"] in ("stood", "quiet")
+
+    arm_rows = {label: read(name) for label, name in arms.items()}
+    reference = next(iter(arm_rows))
+    ref = {r["seed"]: stood(r) for r in arm_rows[reference]}
+    ref_speed = statistics.mean(num(r["sim_s_per_cpu_s"]) for r in arm_rows[reference] if stood(r))
+    rows = []
+    for label, trials in arm_rows.items():
+        up = [r for r in trials if stood(r)]
+        w = wilson(len(up), len(trials))
+        fell = ", ".join(r["seed"] for r in sorted(trials, key=lambda r: int(r["seed"])) if not stood(r))
+        pairs = [(stood(r), ref[r["seed"]]) for r in trials if r["seed"] in ref]
+        only_arm = sum(a and not b for a, b in pairs)
+        only_ref = sum(b and not a for a, b in pairs)
+        mcnemar = (p_value(stats.binomtest(only_arm, only_arm + only_ref).pvalue) if only_arm + only_ref else "1")
+        cpu = [num(r["cpu_s"]) for r in up]
+        speed = statistics.mean(num(r["sim_s_per_cpu_s"]) for r in up) if up else math.nan
+        rows.append([label, f"{len(up)} of {len(trials)} ({w['ci_low']:.2f}-{w['ci_high']:.2f})", fell or "–",
+                     "" if label == reference else f"{only_arm} / {only_ref}, p = {mcnemar}",
+                     f"{min(cpu):.0f}-{max(cpu):.0f}" if cpu else "–", f"{speed:.3f}" if up else "–",
+                     f"{speed / ref_speed:.2f}×" if up else "–"])
+    return table(["arm", "stood (Wilson 95 %)", "fell (seeds)", "stood only here / only in the first arm, McNemar",
+                  "CPU s a trial that stood", "sim s per CPU s (mean)", "speed vs the first arm"], rows)
 
 
 def long_standing(name: str, arms: dict[str, str]) -> str:
@@ -303,6 +343,19 @@ TABLES = {
     "push_levels_defaults_forward_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_forward_20seeds",
                                                                 (13, 28)),
     "push_levels_ms-human-700_5seeds": lambda: push_levels("push_curve_ms-human-700_5seeds"),
+    "perf_rollout_arms_and_particles": lambda: standing_arms({
+        "moving arms (the model as it is), 12 particles": "perf_A_default.csv",
+        "arms and hands welded, 12 particles": "perf_W1_welded_p12.csv",
+        "arms welded, 10 particles": "perf_W3_welded_p10.csv",
+        "arms welded, 8 particles": "perf_W2_welded_p8.csv",
+        "arms welded, 5 ms rollout step (stopped after 5)": "perf_W4_welded_dt5_stopped.csv"}),
+    "perf_shorter_horizons": lambda: standing_arms({
+        "0.8 s (the default then)": "perf_W1_welded_p12.csv",
+        "0.7 s (stopped after 13)": "perf_W6_welded_horizon07_stopped.csv",
+        "0.6 s": "perf_W5_welded_horizon06.csv"}),
+    "push_levels_default_study_2026-12-18": lambda: push_levels(
+        "default_study_2026-12-18", trials_file="default_study_2026-12-18_trials.csv",
+        levels_file="default_study_2026-12-18_curve_levels.csv"),
     "push_levels_defaults_left_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_left_20seeds"),
     "push_levels_defaults_backward_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_backward_20seeds"),
     "push_curves_defaults_three_directions": lambda: push_curves(
