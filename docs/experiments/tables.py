@@ -332,6 +332,11 @@ TABLES = {
         {"C": "cone=elliptic impratio=100 feet_condim=4",
          "G": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000",
          "H": "cone=elliptic impratio=100 feet_condim=4 controller.kp=6000"}),
+    "posture_screen3_myofullbody_5s": lambda: posture_arms(
+        "posture_screen3_myofullbody_5s_summary.csv", "posture_screen3_myofullbody_5s.csv",
+        {"C": "cone=elliptic impratio=100 feet_condim=4",
+         "I": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=100",
+         "J": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=300"}),
     "claims_myofullbody_40pairs": lambda: claims("claims_myofullbody_40pairs.csv"),
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
