@@ -32,7 +32,7 @@ def force_mismatch(trials_path, frames_path) -> dict:
     the recorded one by more than 2 % (of at least 20 N and 5 N), and of foot-frames whose
     vertical ground reaction does (of at least 20 N) or, loaded with 20 N or more, whose
     centre of pressure moved 2 mm or more, and of frames where some joint's muscle or net moment
-    differs by more than 2 % (of at least 5 N·m)."""
+    differs by more than 2 % (of at least 5 N·m for the muscles', 20 N·m for the net moments)."""
     frames = pq.read_table(frames_path).to_pylist()
     bad = total = mbad = mtotal = gbad = gtotal = jbad = 0
     for row in pq.read_table(trials_path).to_pylist():
@@ -70,9 +70,14 @@ def force_mismatch(trials_path, frames_path) -> dict:
             want, got = data.actuator_force[muscles], np.asarray(f["muscle_force"], float)
             mtotal += 1
             mbad += bool(np.any(~(np.abs(got - want) <= 0.02 * np.maximum(np.abs(want), 5.0))))
-            for want, got in zip(moments(data, data.qvel), (f["joint_moment_muscle"], f["joint_moment_net"])):
+            # the net moments take the floor contacts' forces through their lever arms; those agree
+            # to the contact check's 2 % of 20 N, and with an elliptic cone the solver's stopping
+            # point moves them by tenths of a newton between the trial and a replay from another
+            # warm start: hence a floor of 20 N·m (0.4 N·m) for the net moments, 5 N·m for the muscles'
+            for want, got, floor in zip(moments(data, data.qvel), (f["joint_moment_muscle"], f["joint_moment_net"]),
+                                        (5.0, 20.0)):
                 got = np.asarray(got, float)
-                jbad += bool(np.any(~(np.abs(got - want) <= 0.02 * np.maximum(np.abs(want), 5.0))))
+                jbad += bool(np.any(~(np.abs(got - want) <= 0.02 * np.maximum(np.abs(want), floor))))
     return {"body_frames": total, "contact_share": bad / max(total, 1), "frames": mtotal,
             "muscle_share": mbad / max(mtotal, 1), "foot_frames": gtotal,
             "ground_reaction_share": gbad / max(gtotal, 1),

@@ -82,9 +82,11 @@ def test_saturation_of_the_weakened_muscle_is_recorded(tmp_path):
         share[name] = pq.read_table(tmp_path / f"{name}.parquet").to_pylist()[0]["weakened_saturation"]
     assert share["healthy"] is None
     # standing asks tens of newtons of it: 30 % of about 2,200 N delivers that, 0.1 % cannot
+    # on the steps a plan asks the weakened muscle to pull (how many depends on the plan: 20-95 %
+    # of a 0.1 s trial on seeds 1, 2 and 4), 30 % of it delivers, 0.1 % and nothing saturate
     assert share["injured"] == 0.0
-    assert share["gone"] > 0.5
-    assert share["none"] > 0.5  # no capacity at all: every pull it is asked for is out of reach
+    assert share["gone"] > 0.1
+    assert share["none"] > 0.1  # no capacity at all: every pull it is asked for is out of reach
 
 
 def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscle(tmp_path):
@@ -101,8 +103,8 @@ def test_a_controller_that_does_not_know_of_the_injury_inverts_the_healthy_muscl
         rows[knows] = pq.read_table(out).to_pylist()[0]
     # knowing, it asks the weakened muscle for more than it can give; not knowing, it asks
     # what the healthy muscle would need, and the body gets less
-    assert rows[True]["weakened_saturation"] > 0.5
-    assert rows[False]["weakened_saturation"] < 0.05
+    assert rows[True]["weakened_saturation"] > 0.1
+    assert rows[False]["weakened_saturation"] == 0.0
     assert rows[True]["trial_id"] == rows[False]["trial_id"]
 
 

@@ -59,9 +59,12 @@ def test_a_profiles_contact_settings_reach_the_trial_and_rollout_models(tmp_path
     from hbc.trial.setup import prepare
 
     raw = load_profile_file("myofullbody")
-    assert contact_record(load_model("myofullbody")) == {"cone": "pyramidal", "impratio": 1.0, "noslip_iterations": 0,
-                                                           "condim": [3]}
+    assert contact_record(load_model("myofullbody")) == {"cone": "elliptic", "impratio": 100.0, "noslip_iterations": 0,
+                                                           "condim": [3, 4]}  # the profile's
     path = tmp_path / "firm.yaml"
+    path.write_text(yaml.safe_dump({k: v for k, v in raw.items() if k != "contact"}))
+    assert contact_record(prepare(None, None, None, None, str(path)).model) == {
+        "cone": "pyramidal", "impratio": 1.0, "noslip_iterations": 0, "condim": [3]}  # as the model file loads
     firm_contact = {"cone": "elliptic", "impratio": 10, "noslip_iterations": 2, "feet_condim": 4}
     path.write_text(yaml.safe_dump({**raw, "contact": firm_contact}))
     s = prepare(None, None, None, None, str(path))

@@ -78,3 +78,20 @@ def test_the_trial_schema_holds_every_standing_column():
     from hbc.records.tables import TRIAL_SCHEMA
 
     assert set(COLUMNS) <= set(TRIAL_SCHEMA.names)
+
+
+@pytest.mark.parametrize("model", ["myofullbody", "ms-human-700"])
+def test_a_short_trial_at_the_defaults_keeps_its_feet_planted_and_its_facing(model, ms_human_path):
+    """The profile's contact holds a planted heel or toe point within the slip bound and the
+    planner keeps the pelvis within the yaw bound (the bounds of a quiet trial, docs/data.md),
+    over the second after the settle time."""
+    if model == "ms-human-700" and ms_human_path is None:
+        pytest.skip("MS-Human-700 not found (../shared/models/ms-human-700 or HBC_MS_HUMAN_700)")
+    from hbc.study.runner import run_seeds
+    from hbc.trial.setup import prepare
+
+    row = run_seeds(prepare(model, None, {"planner": {"threads": 1}}, ms_human_path if model != "myofullbody"
+                            else None), [1], 2.0)[0]
+    assert row["outcome"] in ("quiet", "stood")
+    assert 0.0 <= row["settled_foot_slip"] <= QUIET_BOUNDS["settled_foot_slip"]
+    assert 0.0 <= row["pelvis_yaw_max_deg"] <= QUIET_BOUNDS["pelvis_yaw_max_deg"]

@@ -117,8 +117,8 @@ def test_database_and_query(study):
         # muscle_means: every trial, both periods (the two pushed trials four), every recorded muscle
         meta = file_metadata(next((study / "results/frames").rglob("*.parquet")))
         muscles = len(meta["muscles"])
-        assert meta["contact"] == {"cone": "pyramidal", "impratio": 1.0, "noslip_iterations": 0,
-                                 "condim": [3]}  # as the model loads
+        assert meta["contact"] == {"cone": "elliptic", "impratio": 100.0, "noslip_iterations": 0,
+                                 "condim": [3, 4]}  # the profile's
         assert con.execute("SELECT count(DISTINCT trial_id), count(*) FROM muscle_means").fetchone() == (5, (3 * 2 + 2 * 4) * muscles)
         pushed = con.execute("SELECT DISTINCT condition FROM muscle_means WHERE period = 'after_push'").fetchall()
         assert sorted(c for (c,) in pushed) == ["exo_off", "exo_on"]

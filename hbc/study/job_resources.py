@@ -34,9 +34,12 @@ def rollout_steps_per_sim_s(config: HbcConfig) -> float:
 # 1 iteration, 0.8 s / 0.1 s, 4 ms. ms-human-700: 295-360 s per 5 s trial beside a second
 # trial, 24 particles at 2 ms. Memory: 517 and 585 MB after a 0.4 s trial; the default
 # study's shard jobs (2 × 5 s) peaked at 592-626 MB; frames 2.98 and 3.79 MB per second.
+# The profiles' contact (elliptic cone, impratio 100, condim 4 at the feet) runs at 0.88x
+# (MyoFullBody) and 0.79x (MS-Human-700) the speed of the contact the figures above were
+# measured on (docs/experiments/feet.md), so their CPU seconds are divided by those ratios.
 REFERENCES = {
-    "myofullbody": Reference(15.0, 12 * 0.8 / (0.1 * 0.004), 520.0, 3.0),
-    "ms-human-700": Reference(72.0, 24 * 0.8 / (0.1 * 0.002), 590.0, 3.8),
+    "myofullbody": Reference(15.0 / 0.88, 12 * 0.8 / (0.1 * 0.004), 520.0, 3.0),
+    "ms-human-700": Reference(72.0 / 0.79, 24 * 0.8 / (0.1 * 0.002), 590.0, 3.8),
 }
 SAFETY = 1.5
 STARTUP_MIN = 5  # model build, imports, writing the shard

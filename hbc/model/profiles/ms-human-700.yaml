@@ -2,8 +2,12 @@
 name: ms-human-700
 model:
   path_env: HBC_MS_HUMAN_700    # default path, if --model-path is not given
-# contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
-#   settings over the model file's; absent: as the model loads (docs/experiments/feet.md)
+# MuJoCo's contact settings over the model file's (absent: as the model loads). An elliptic
+# cone with impratio 100 and torsional friction at the feet: over seeds 1-20 (5 s) a planted
+# heel or toe point slid a median 7.0 mm against 23.2 mm as the model loads, paired p = 6e-6,
+# every trial standing, at 0.79x of the speed (docs/experiments/feet.md, "the foot contact and
+# quiet standing")
+contact: {cone: elliptic, impratio: 100, feet_condim: 4}
 forward: [1, 0, 0]              # the body faces +x
 settings:                       # this model's own defaults (a user's --config/--set wins)
   planner:

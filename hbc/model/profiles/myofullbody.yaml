@@ -3,8 +3,12 @@ name: myofullbody
 model:
   package: musclemimic-models   # loaded with musclemimic_models.get_xml_path(<package_model>)
   package_model: myofullbody
-# contact: {cone: elliptic, impratio: 10, noslip_iterations: 0, feet_condim: 3}  # MuJoCo's contact
-#   settings over the model file's; absent: as the model loads (docs/experiments/feet.md)
+# MuJoCo's contact settings over the model file's (absent: as the model loads). An elliptic
+# cone with impratio 100 and torsional friction at the feet: over seeds 1-20 (5 s) a planted
+# heel or toe point slid a median 3.4 mm against 22.5 mm as the model loads, paired p = 2e-6,
+# every trial standing, at 0.88x of the speed (docs/experiments/feet.md, "the foot contact and
+# quiet standing")
+contact: {cone: elliptic, impratio: 100, feet_condim: 4}
 forward: [0, -1, 0]             # the body faces -y at the start
 settings:                       # this model's own defaults (a user's --config/--set wins)
   planner:
