@@ -79,6 +79,14 @@ def main():
     ap.add_argument("--contact", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--out", default="results/planned_targets.csv")
     a = ap.parse_args()
+    from hbc.core.errors import HbcError
+    from hbc.model.build import contact_changes
+    from hbc.model.profile import load_profile_file
+
+    try:  # bad contact settings say so before any trial runs
+        contact_changes(a.contact, load_profile_file(a.model))
+    except HbcError as e:
+        ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     seeds = seed_list(a.seeds)
     with ProcessPoolExecutor(a.jobs) as ex:

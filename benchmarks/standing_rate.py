@@ -70,11 +70,11 @@ def main():
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
     a = ap.parse_args()
+    if "none" in a.contact and len(a.contact) > 1:
+        ap.error("--contact none takes no other --contact")
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     if a.frames:
         os.makedirs(a.frames, exist_ok=True)
-    if "none" in a.contact and len(a.contact) > 1:
-        ap.error("--contact none takes no other --contact")
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames, tuple(a.contact)) for s in seeds]
