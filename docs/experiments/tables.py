@@ -161,9 +161,8 @@ def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[f
     shift with their 95 % intervals, the shift's own Wald p and the likelihood-ratio p of the
     device terms, and the trials paired by seed and level (exact McNemar). impulses: each
     direction's range of levels in the curve."""
-    from scipy import stats
-
     from hbc.analysis.push_curve import fit_curves
+    from hbc.analysis.statistics import exact_mcnemar
 
     trials = []
     for direction in directions:
@@ -188,7 +187,7 @@ def push_curves(pattern: str, directions: list[str], impulses: dict[str, tuple[f
         pairs = [(outcome[k], outcome[k[:3] + (False,)]) for k in outcome if k[3] and k[:3] + (False,) in outcome]
         saved = sum(w and not wo for w, wo in pairs)
         lost = sum(wo and not w for w, wo in pairs)
-        mcnemar = stats.binomtest(saved, saved + lost).pvalue if saved + lost else math.nan
+        mcnemar = exact_mcnemar(saved, lost) if saved + lost else math.nan
         device = next(d for (dd, d) in fits if dd == direction and d not in ("none", "shift"))
         shift = fits[(direction, "shift")]
         rows.append(["the trials pooled" if direction == "all" else direction, threshold(fits[(direction, "none")]),
@@ -220,17 +219,14 @@ def push_trials(trials_file: str, levels_file: str) -> list[dict]:
     return out
 
 
-def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf), trials_file: str | None = None,
+def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf),
                 levels_file: str | None = None) -> str:
-    """Per push level of a curve (docs/measurements/<name>_trials.csv and _levels.csv, or the
-    files named): how many stood without
-    and with the device, each with its Wilson 95 % interval, and the trials paired by seed
+    """Per push level of a curve (docs/measurements/<name>_trials.csv, and <name>_levels.csv
+    or the levels file named): how many stood without and with the device, each with its Wilson 95 % interval, and the trials paired by seed
     (saved / lost by the device, exact McNemar); the levels pooled last."""
-    from scipy import stats
+    from hbc.analysis.statistics import exact_mcnemar, wilson
 
-    from hbc.analysis.statistics import wilson
-
-    trials = [t for t in push_trials(trials_file or f"{name}_trials.csv", levels_file or f"{name}_levels.csv")
+    trials = [t for t in push_trials(f"{name}_trials.csv", levels_file or f"{name}_levels.csv")
               if impulses[0] <= t["impulse"] <= impulses[1]]
 
     def rate(chosen):
@@ -245,7 +241,7 @@ def push_levels(name: str, impulses: tuple[float, float] = (-math.inf, math.inf)
         pairs = [(with_device[k], without[k]) for k in with_device if k in without]
         saved = sum(w and not wo for w, wo in pairs)
         lost = sum(wo and not w for w, wo in pairs)
-        mcnemar = stats.binomtest(saved, saved + lost).pvalue if saved + lost else 1.0
+        mcnemar = exact_mcnemar(saved, lost)
         rows.append(["all" if impulse is None else f"{impulse:g} N·s",
                      *rate([t for t in chosen if t["device"] == "none"]),
                      *rate([t for t in chosen if t["device"] != "none"]), f"{saved} / {lost}", p_value(mcnemar)])
@@ -258,9 +254,7 @@ def standing_arms(arms: dict[str, str]) -> str:
     against the first: how many stood with the Wilson 95 % interval, the seeds that fell, the
     discordant seeds and exact McNemar p, the CPU seconds of a trial that stood (range) and the
     mean simulated seconds per CPU second of those trials, as a ratio to the first arm's."""
-    from scipy import stats
-
-    from hbc.analysis.statistics import wilson
+    from hbc.analysis.statistics import exact_mcnemar, wilson
 
     def stood(r):
         return r["outcome"] in ("stood", "quiet")
@@ -277,7 +271,7 @@ def standing_arms(arms: dict[str, str]) -> str:
         pairs = [(stood(r), ref[r["seed"]]) for r in trials if r["seed"] in ref]
         only_arm = sum(a and not b for a, b in pairs)
         only_ref = sum(b and not a for a, b in pairs)
-        mcnemar = (p_value(stats.binomtest(only_arm, only_arm + only_ref).pvalue) if only_arm + only_ref else "1")
+        mcnemar = p_value(exact_mcnemar(only_arm, only_ref))
         cpu = [num(r["cpu_s"]) for r in up]
         speed = statistics.mean(num(r["sim_s_per_cpu_s"]) for r in up) if up else math.nan
         rows.append([label, f"{len(up)} of {len(trials)} ({w['ci_low']:.2f}-{w['ci_high']:.2f})", fell or "–",
@@ -359,8 +353,7 @@ TABLES = {
         "0.7 s (stopped after 13)": "perf_W6_welded_horizon07_stopped.csv",
         "0.6 s": "perf_W5_welded_horizon06.csv"}),
     "push_levels_default_study_2026-12-18": lambda: push_levels(
-        "default_study_2026-12-18", trials_file="default_study_2026-12-18_trials.csv",
-        levels_file="default_study_2026-12-18_curve_levels.csv"),
+        "default_study_2026-12-18", levels_file="default_study_2026-12-18_curve_levels.csv"),
     "push_levels_defaults_left_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_left_20seeds"),
     "push_levels_defaults_backward_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_backward_20seeds"),
     "push_curves_defaults_three_directions": lambda: push_curves(

@@ -321,7 +321,7 @@ def push_success(pairs: list[tuple[bool, bool]]) -> dict:
     n = len(x)
     only_with, only_without = int((~x[:, 0] & x[:, 1]).sum()), int((x[:, 0] & ~x[:, 1]).sum())
     discordant = only_with + only_without
-    p = stats.binomtest(only_with, discordant, 0.5).pvalue if discordant else 1.0
+    p = statistics.exact_mcnemar(only_with, only_without)
     r = paired_difference(x[:, 1].astype(float), x[:, 0].astype(float), salt=9) if n else {}
     need = None
     if n and discordant and only_with != only_without:

@@ -244,6 +244,11 @@ def wilson(successes: int, n: int, z: float = 1.959964) -> dict:
     return {"rate": p, "ci_low": max(0.0, centre - half), "ci_high": min(1.0, centre + half)}
 
 
+def exact_mcnemar(only_a: int, only_b: int) -> float:
+    """Exact McNemar p-value of paired outcomes from the two discordant counts (1 when none is)."""
+    return stats.binomtest(only_a, only_a + only_b, 0.5).pvalue if only_a + only_b else 1.0
+
+
 def paired_outcomes(pairs: list[dict], level: float = 0.95) -> dict:
     """Paired push test (rows: outcome_without, outcome_with, standing_without, standing_with
     per seed): the four outcome counts, the exact McNemar p-value on the discordant pairs and
@@ -252,8 +257,7 @@ def paired_outcomes(pairs: list[dict], level: float = 0.95) -> dict:
     stood = stood.reshape(-1, 2)
     only_with = int((~stood[:, 0] & stood[:, 1]).sum())
     only_without = int((stood[:, 0] & ~stood[:, 1]).sum())
-    discordant = only_with + only_without
-    p = stats.binomtest(only_with, discordant, 0.5).pvalue if discordant else 1.0
+    p = exact_mcnemar(only_with, only_without)
     diff = np.array([r["standing_with"] - r["standing_without"] for r in pairs], float)
     n = len(diff)
     mean = float(diff.mean()) if n else float("nan")
