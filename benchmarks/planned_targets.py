@@ -14,29 +14,23 @@ third; targets that wander further over the trial in the last.
 import argparse
 import os
 import sys
+import tempfile
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from rows import seed_list, write_rows
+from rows import contact_profile, seed_list, write_rows
 
 
 def one(model, model_path, seed, duration, overrides, contact):
-    import tempfile
-
     import numpy as np
 
     from hbc.core.config import apply_overrides
-    from hbc.model.build import contact_changes
-    from hbc.model.profile import contact_variant, load_profile_file
     from hbc.study import registry
     from hbc.trial.loop import run_trial
     from hbc.trial.setup import prepare
     from hbc.trial.standing import SETTLE_TIME
 
     with tempfile.TemporaryDirectory(prefix="hbc-targets-") as folder:
-        profile_path = None
-        if contact:
-            profile_path = str(contact_variant(model, contact_changes(list(contact), load_profile_file(model)),
-                                               folder))
+        profile_path = contact_profile(model, None, contact, folder)
         setup = prepare(model, None, apply_overrides({"planner": {"threads": 1}}, overrides), model_path,
                         profile_path)
         controller = registry.make("hbc", setup)
@@ -80,13 +74,12 @@ def main():
     ap.add_argument("--out", default="results/planned_targets.csv")
     a = ap.parse_args()
     from hbc.core.errors import HbcError
-    from hbc.model.build import contact_changes
-    from hbc.model.profile import load_profile_file
 
-    try:  # bad contact settings say so before any trial runs
-        contact_changes(a.contact, load_profile_file(a.model))
-    except HbcError as e:
-        ap.error(str(e))
+    with tempfile.TemporaryDirectory() as folder:  # bad contact settings say so before any trial runs
+        try:
+            contact_profile(a.model, None, tuple(a.contact), folder)
+        except HbcError as e:
+            ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     seeds = seed_list(a.seeds)
     with ProcessPoolExecutor(a.jobs) as ex:

@@ -15,6 +15,25 @@ def seed_list(text: str) -> list[int]:
     return seeds
 
 
+def contact_profile(model: str, profile_path: str | None, contact: tuple[str, ...], folder) -> str | None:
+    """The profile a trial runs: profile_path (None: the model's shipped one) with its contact
+    settings changed by KEY=VALUE items, or without them for ("none",) (the contact as the
+    model file loads), written into folder; profile_path itself when contact is empty.
+    Checked as the profile's `contact:` section, so calling it first refuses bad items."""
+    from hbc.core.errors import HbcError
+    from hbc.model.build import contact_changes
+    from hbc.model.profile import contact_variant, load_profile_file
+
+    if not contact:
+        return profile_path
+    if "none" in contact:
+        if len(contact) > 1:
+            raise HbcError("--contact none takes no other --contact")
+        return str(contact_variant(profile_path or model, None, folder))
+    changes = contact_changes(list(contact), load_profile_file(profile_path or model))
+    return str(contact_variant(profile_path or model, changes, folder))
+
+
 def append_rows(futures, path, describe) -> list[dict]:
     """Append each future's row (a dict) to the CSV at path as it finishes, with a header if the
     file is new, and print describe(row) with the count and an ETA. Returns the rows."""

@@ -10,30 +10,24 @@ appended to --out (CSV) as it finishes.
 import argparse
 import os
 import sys
+import tempfile
 from concurrent.futures import ProcessPoolExecutor
 
-from rows import append_rows, seed_list
+from rows import append_rows, contact_profile, seed_list
 
 
 def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None, contact=()):
     import json
-    import tempfile
     import time
 
     from hbc.core.config import apply_overrides
-    from hbc.model.build import contact_changes
     from hbc.model.condition import Condition
-    from hbc.model.profile import contact_variant, load_profile_file
     from hbc.study.runner import run_seeds
     from hbc.trial.setup import prepare
     from hbc.trial.standing import COLUMNS
 
     with tempfile.TemporaryDirectory(prefix="hbc-contact-") as folder:  # read again when the controller is built
-        if contact == ("none",):  # the contact as the model file loads
-            profile_path = str(contact_variant(profile_path or model, None, folder))
-        elif contact:  # the model's profile with other contact settings
-            changes = contact_changes(list(contact), load_profile_file(profile_path or model))
-            profile_path = str(contact_variant(profile_path or model, changes, folder))
+        profile_path = contact_profile(model, profile_path, contact, folder)
         setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
                         apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
         cpu = time.process_time()
@@ -70,8 +64,13 @@ def main():
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
     a = ap.parse_args()
-    if "none" in a.contact and len(a.contact) > 1:
-        ap.error("--contact none takes no other --contact")
+    from hbc.core.errors import HbcError
+
+    with tempfile.TemporaryDirectory() as folder:  # bad contact settings say so before any trial runs
+        try:
+            contact_profile(a.model, a.profile, tuple(a.contact), folder)
+        except HbcError as e:
+            ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     if a.frames:
         os.makedirs(a.frames, exist_ok=True)

@@ -14,7 +14,7 @@ from learning_curve import agent_and_decisions  # noqa: E402
 from learning_curve_stats import comparisons  # noqa: E402
 from training_seed_stats import between_seed_share, paired_over_seeds, policy_medians, reference_differences  # noqa: E402,E501
 
-from rows import append_rows, read_rows, seed_list, write_rows  # noqa: E402
+from rows import append_rows, contact_profile, read_rows, seed_list, write_rows  # noqa: E402
 
 
 def test_seed_lists():
@@ -148,3 +148,18 @@ def test_compare_results_counts_nan_equal_to_nan_and_a_changed_value_as_changed(
                        tmp_path / folder / "shard-0.parquet")
     assert differences(tmp_path / "a", tmp_path / "b") == {"shard-0.parquet": (["wall_time"], [])}
     assert differences(tmp_path / "a", tmp_path / "c") == {"shard-0.parquet": (["right_fz", "wall_time"], [])}
+
+
+def test_a_benchmark_runs_the_contact_it_is_given(tmp_path):
+    import yaml
+
+    from hbc.core.errors import HbcError
+
+    assert contact_profile("myofullbody", None, (), tmp_path) is None  # the shipped profile as it is
+    loaded = yaml.safe_load(open(contact_profile("myofullbody", None, ("none",), tmp_path)))
+    assert "contact" not in loaded and loaded["name"] == "myofullbody"  # as the model file loads
+    changed = yaml.safe_load(open(contact_profile("myofullbody", None, ("impratio=10",), tmp_path)))["contact"]
+    assert changed == {"cone": "elliptic", "impratio": 10, "feet_condim": 4}  # the rest as the profile has it
+    for bad, what in ((("none", "impratio=10"), "takes no other"), (("impratio=0.2",), "contact.impratio")):
+        with pytest.raises(HbcError, match=what):
+            contact_profile("myofullbody", None, bad, tmp_path)
