@@ -17,7 +17,7 @@ import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from rows import contact_profile, seed_list, write_rows
+from rows import seed_list, variant_profile, write_rows
 
 
 def one(model, model_path, seed, duration, overrides, contact):
@@ -30,7 +30,7 @@ def one(model, model_path, seed, duration, overrides, contact):
     from hbc.trial.standing import SETTLE_TIME
 
     with tempfile.TemporaryDirectory(prefix="hbc-targets-") as folder:
-        profile_path = contact_profile(model, None, contact, folder)
+        profile_path = variant_profile(model, None, contact, folder)
         setup = prepare(model, None, apply_overrides({"planner": {"threads": 1}}, overrides), model_path,
                         profile_path)
         controller = registry.make("hbc", setup)
@@ -77,7 +77,7 @@ def main():
 
     with tempfile.TemporaryDirectory() as folder:  # bad contact settings say so before any trial runs
         try:
-            contact_profile(a.model, None, tuple(a.contact), folder)
+            variant_profile(a.model, None, tuple(a.contact), folder)
         except HbcError as e:
             ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)

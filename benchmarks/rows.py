@@ -3,6 +3,7 @@ and CSV rows read and written whole."""
 
 import csv
 import time
+from pathlib import Path
 from concurrent.futures import as_completed
 
 
@@ -15,23 +16,40 @@ def seed_list(text: str) -> list[int]:
     return seeds
 
 
-def contact_profile(model: str, profile_path: str | None, contact: tuple[str, ...], folder) -> str | None:
+def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ...], folder,
+                    hold: tuple[str, ...] = ()) -> str | None:
     """The profile a trial runs: profile_path (None: the model's shipped one) with its contact
     settings changed by KEY=VALUE items, or without them for ("none",) (the contact as the
-    model file loads), written into folder; profile_path itself when contact is empty.
-    Checked as the profile's `contact:` section, so calling it first refuses bad items."""
+    model file loads), and the joints in `hold` taken out of its planned joints (the low-level
+    controller then holds them at the natural posture), written into folder; profile_path
+    itself when there is no change. Checked before any compute: bad contact items and a held
+    joint the profile does not plan are refused."""
+    import yaml
+
     from hbc.core.errors import HbcError
     from hbc.model.build import contact_changes
     from hbc.model.profile import contact_variant, load_profile_file
 
-    if not contact:
+    if "none" in contact and len(contact) > 1:
+        raise HbcError("--contact none takes no other --contact")
+    raw = load_profile_file(profile_path or model)
+    unknown = [j for j in hold if j not in (raw.get("planned_joints") or {})]
+    if unknown:
+        raise HbcError(f"--hold {unknown[0]}: not one of the profile's planned joints "
+                       f"({', '.join(raw.get('planned_joints') or {})})")
+    if not contact and not hold:
         return profile_path
+    path = profile_path or model
     if "none" in contact:
-        if len(contact) > 1:
-            raise HbcError("--contact none takes no other --contact")
-        return str(contact_variant(profile_path or model, None, folder))
-    changes = contact_changes(list(contact), load_profile_file(profile_path or model))
-    return str(contact_variant(profile_path or model, changes, folder))
+        path = contact_variant(path, None, folder)
+    elif contact:
+        path = contact_variant(path, contact_changes(list(contact), raw), folder)
+    if hold:
+        raw = load_profile_file(path)
+        raw["planned_joints"] = {j: s for j, s in raw["planned_joints"].items() if j not in hold}
+        path = Path(folder) / f"{raw['name']}.yaml"
+        path.write_text(yaml.safe_dump(raw, sort_keys=False))
+    return str(path)
 
 
 def append_rows(futures, path, describe) -> list[dict]:

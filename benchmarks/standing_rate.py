@@ -13,10 +13,11 @@ import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 
-from rows import append_rows, contact_profile, seed_list
+from rows import append_rows, seed_list, variant_profile
 
 
-def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None, contact=()):
+def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None, contact=(),
+        hold=()):
     import json
     import time
 
@@ -27,7 +28,7 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     from hbc.trial.standing import COLUMNS
 
     with tempfile.TemporaryDirectory(prefix="hbc-contact-") as folder:  # read again when the controller is built
-        profile_path = contact_profile(model, profile_path, contact, folder)
+        profile_path = variant_profile(model, profile_path, contact, folder, hold)
         setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
                         apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
         cpu = time.process_time()
@@ -41,8 +42,8 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
                                "contact_body_part", "foot_slip", "foot_step", "foot_steps", "foot_slide",
                                "stance_spread_change", *COLUMNS, "wall_time", "plans", "sim_steps", "config_hash")}
     return {**out, "cpu_s": cpu, "sim_s_per_cpu_s": row["sim_steps"] * setup.model.opt.timestep / cpu,
-            "settings": " ".join(overrides), "contact": " ".join(contact),
-            "profile": "" if contact else profile_path or ""}
+            "settings": " ".join(overrides), "contact": " ".join(contact), "held": " ".join(hold),
+            "profile": "" if contact or hold else profile_path or ""}
 
 
 def main():
@@ -61,14 +62,17 @@ def main():
     ap.add_argument("--contact", action="append", default=[], metavar="KEY=VALUE",
                     help="the profile's contact settings changed, e.g. cone=elliptic, impratio=100, feet_condim=4; "
                     "none: the contact as the model file loads")
+    ap.add_argument("--hold", action="append", default=[], metavar="JOINT",
+                    help="a planned joint the planner leaves out: the low-level controller holds it at the "
+                    "natural posture (e.g. subtalar_angle_r)")
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
     a = ap.parse_args()
     from hbc.core.errors import HbcError
 
-    with tempfile.TemporaryDirectory() as folder:  # bad contact settings say so before any trial runs
+    with tempfile.TemporaryDirectory() as folder:  # bad contact settings or held joints say so before any trial runs
         try:
-            contact_profile(a.model, a.profile, tuple(a.contact), folder)
+            variant_profile(a.model, a.profile, tuple(a.contact), folder, tuple(a.hold))
         except HbcError as e:
             ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
@@ -76,7 +80,8 @@ def main():
         os.makedirs(a.frames, exist_ok=True)
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames, tuple(a.contact)) for s in seeds]
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames, tuple(a.contact),
+                          tuple(a.hold)) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] in ("quiet", "stood") for r in rows)

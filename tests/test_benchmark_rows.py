@@ -14,7 +14,7 @@ from learning_curve import agent_and_decisions  # noqa: E402
 from learning_curve_stats import comparisons  # noqa: E402
 from training_seed_stats import between_seed_share, paired_over_seeds, policy_medians, reference_differences  # noqa: E402,E501
 
-from rows import append_rows, contact_profile, read_rows, seed_list, write_rows  # noqa: E402
+from rows import append_rows, variant_profile, read_rows, seed_list, write_rows  # noqa: E402
 
 
 def test_seed_lists():
@@ -155,11 +155,26 @@ def test_a_benchmark_runs_the_contact_it_is_given(tmp_path):
 
     from hbc.core.errors import HbcError
 
-    assert contact_profile("myofullbody", None, (), tmp_path) is None  # the shipped profile as it is
-    loaded = yaml.safe_load(open(contact_profile("myofullbody", None, ("none",), tmp_path)))
+    assert variant_profile("myofullbody", None, (), tmp_path) is None  # the shipped profile as it is
+    loaded = yaml.safe_load(open(variant_profile("myofullbody", None, ("none",), tmp_path)))
     assert "contact" not in loaded and loaded["name"] == "myofullbody"  # as the model file loads
-    changed = yaml.safe_load(open(contact_profile("myofullbody", None, ("impratio=10",), tmp_path)))["contact"]
+    changed = yaml.safe_load(open(variant_profile("myofullbody", None, ("impratio=10",), tmp_path)))["contact"]
     assert changed == {"cone": "elliptic", "impratio": 10, "feet_condim": 4}  # the rest as the profile has it
     for bad, what in ((("none", "impratio=10"), "takes no other"), (("impratio=0.2",), "contact.impratio")):
         with pytest.raises(HbcError, match=what):
-            contact_profile("myofullbody", None, bad, tmp_path)
+            variant_profile("myofullbody", None, bad, tmp_path)
+
+
+def test_a_benchmark_holds_the_joints_it_is_told_to_hold(tmp_path):
+    import yaml
+
+    from hbc.core.errors import HbcError
+    from hbc.model.profile import load_profile_file
+
+    planned = load_profile_file("myofullbody")["planned_joints"]
+    held = yaml.safe_load(open(variant_profile("myofullbody", None, ("impratio=10",), tmp_path,
+                                               ("subtalar_angle_r", "subtalar_angle_l"))))
+    assert list(held["planned_joints"]) == [j for j in planned if not j.startswith("subtalar")]
+    assert held["contact"]["impratio"] == 10  # both changes in the one profile
+    with pytest.raises(HbcError, match="--hold mtp_angle_r: not one of the profile's planned joints"):
+        variant_profile("myofullbody", None, (), tmp_path, ("mtp_angle_r",))
