@@ -3,8 +3,8 @@ and CSV rows read and written whole."""
 
 import csv
 import time
-from pathlib import Path
 from concurrent.futures import as_completed
+from pathlib import Path
 
 
 def seed_list(text: str) -> list[int]:

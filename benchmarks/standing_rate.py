@@ -80,8 +80,8 @@ def main():
         os.makedirs(a.frames, exist_ok=True)
     seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
     with ProcessPoolExecutor(a.jobs) as ex:
-        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames, tuple(a.contact),
-                          tuple(a.hold)) for s in seeds]
+        futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames,
+                          tuple(a.contact), tuple(a.hold)) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] in ("quiet", "stood") for r in rows)

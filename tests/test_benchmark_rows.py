@@ -12,9 +12,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 from learning_curve import agent_and_decisions  # noqa: E402
 from learning_curve_stats import comparisons  # noqa: E402
-from training_seed_stats import between_seed_share, paired_over_seeds, policy_medians, reference_differences  # noqa: E402,E501
-
-from rows import append_rows, variant_profile, read_rows, seed_list, write_rows  # noqa: E402
+from rows import append_rows, read_rows, seed_list, variant_profile, write_rows  # noqa: E402
+from training_seed_stats import (  # noqa: E402,E501
+    between_seed_share,
+    paired_over_seeds,
+    policy_medians,
+    reference_differences,
+)
 
 
 def test_seed_lists():
