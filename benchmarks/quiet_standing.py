@@ -1,5 +1,5 @@
 """Quiet standing per arm of standing_rate.py rows (one CSV or several), paired by seed with a
-reference arm. An arm is the rows' `contact` and `settings` together.
+reference arm. An arm is the rows' `contact`, `settings` and `held` together.
 
 python benchmarks/quiet_standing.py contact_5s.csv [more.csv] [--reference ""] [--out summary.csv]
 
@@ -25,7 +25,10 @@ MEASURES = ("foot_slip",) + COLUMNS
 
 
 def arm_of(row: dict) -> str:
-    return " ".join(x for x in (row.get("contact", ""), row.get("settings", "")) if x) or "defaults"
+    """The rows' contact, settings and held joints (`standing_rate.py --hold`), as one name."""
+    held = row.get("held", "")
+    return " ".join(x for x in (row.get("contact", ""), row.get("settings", ""), held and f"hold {held}") if x) \
+        or "defaults"
 
 
 def number(text: str) -> float:

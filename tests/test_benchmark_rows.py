@@ -182,3 +182,12 @@ def test_a_benchmark_holds_the_joints_it_is_told_to_hold(tmp_path):
     assert held["contact"]["impratio"] == 10  # both changes in the one profile
     with pytest.raises(HbcError, match="--hold mtp_angle_r: not one of the profile's planned joints"):
         variant_profile("myofullbody", None, (), tmp_path, ("mtp_angle_r",))
+
+
+def test_an_arm_is_named_by_its_contact_settings_and_held_joints():
+    from quiet_standing import arm_of
+
+    assert arm_of({"contact": "", "settings": ""}) == "defaults"
+    assert arm_of({"contact": "impratio=10", "settings": "cost.imitation=100"}) == "impratio=10 cost.imitation=100"
+    held = {"contact": "", "settings": "cost.imitation=100", "held": "subtalar_angle_r subtalar_angle_l"}
+    assert arm_of(held) == "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"  # not pooled with I

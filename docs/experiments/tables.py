@@ -282,6 +282,39 @@ def standing_arms(arms: dict[str, str]) -> str:
                   "CPU s a trial that stood", "sim s per CPU s (mean)", "speed vs the first arm"], rows)
 
 
+def pilot_trials(arms: dict[str, tuple[str, str]]) -> str:
+    """A few trials per arm side by side, a row per measure and a column per arm, each cell
+    the arm's trials in seed order. arms: label -> (rows file of benchmarks/standing_rate.py,
+    the arm's name as benchmarks/quiet_standing.py gives it)."""
+    sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
+    from quiet_standing import arm_of
+
+    def outcome(r):
+        if r["outcome"] != "fell":
+            return r["outcome"]
+        part = r["contact_body_part"]
+        how = f"{part} first" if part else "the CoM left the polygon, no touch"
+        return f"fell at {num(r['fall_onset_time']):.1f} s ({how})"
+
+    measures = [("outcome", outcome),
+                ("pelvis tilt, median (largest)", lambda r: f"{value(num(r['pelvis_tilt_median_deg']))}° "
+                                                            f"({value(num(r['pelvis_tilt_max_deg']))})"),
+                ("hip flexion, median", lambda r: f"{value(num(r['hip_flexion_median_deg']))}°"),
+                ("knee, median", lambda r: f"{value(num(r['knee_median_deg']))}°"),
+                ("lumbar, median", lambda r: f"{value(num(r['lumbar_median_deg']))}°"),
+                ("both heels down, share of frames", lambda r: share(num(r["heels_down_share"]))),
+                ("settled slip, mm", lambda r: value(num(r["settled_foot_slip"]), 1000)),
+                ("heel distance off its start, mm", lambda r: value(num(r["heel_distance_change"]), 1000)),
+                ("pelvis yaw, largest", lambda r: f"{value(num(r['pelvis_yaw_max_deg']))}°"),
+                ("CPU s", lambda r: f"{num(r['cpu_s']):.0f}")]
+    trials = {label: sorted((r for r in read(name) if arm_of(r) == arm), key=lambda r: int(r["seed"]))
+              for label, (name, arm) in arms.items()}
+    seeds = {", ".join(r["seed"] for r in rows) for rows in trials.values()}
+    header = ["seeds " + " / ".join(sorted(seeds))] + list(arms)
+    return table(header, [[what] + [", ".join(fmt(r) for r in trials[label]) for label in arms]
+                          for what, fmt in measures])
+
+
 def long_standing(name: str, arms: dict[str, str]) -> str:
     """60 s standing per arm of benchmarks/standing_drift.py's rows: how many stood, the fall
     onsets, and how far the pelvis turned, the hips rotated and the stance spread. arms: each
@@ -356,6 +389,11 @@ TABLES = {
         "default_study_2026-12-18", levels_file="default_study_2026-12-18_curve_levels.csv"),
     "push_levels_defaults_left_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_left_20seeds"),
     "push_levels_defaults_backward_20seeds": lambda: push_levels("push_curve_myofullbody_defaults_backward_20seeds"),
+    "posture_imitation_myofullbody_60s_pilot": lambda: pilot_trials({
+        "C": ("posture_imitation_myofullbody_60s_pilot.csv", "cone=elliptic impratio=100 feet_condim=4"),
+        "I (`cost.pelvis_tilt=1000 cost.imitation=100`)": (
+            "posture_imitation_myofullbody_60s_pilot.csv",
+            "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=100")}),
     "push_curves_defaults_three_directions": lambda: push_curves(
         "push_curve_myofullbody_defaults_{direction}_20seeds_trials.csv", ["forward", "left", "backward"],
         {"forward": (13, 28), "left": (15, 25), "backward": (22, 34)}),
