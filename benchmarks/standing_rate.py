@@ -13,7 +13,7 @@ import sys
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 
-from rows import append_rows, seed_list, variant_profile
+from rows import append_rows, read_rows, seed_list, variant_profile
 
 
 def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None, contact=(),
@@ -46,6 +46,13 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
             "profile": "" if contact or hold else profile_path or ""}
 
 
+def done_seeds(rows: list[dict], model: str, duration: float, settings: str, contact: str, held: str) -> set[int]:
+    """The seeds of rows run at these settings (standing_rate.py's rows)."""
+    return {int(r["seed"]) for r in rows
+            if (r["model"], float(r["duration"]), r["settings"], r["contact"], r.get("held", ""))
+            == (model, duration, settings, contact, held)}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--model", default="myofullbody")
@@ -66,8 +73,13 @@ def main():
                     help="a planned joint the planner leaves out: the low-level controller holds it at the "
                     "natural posture (e.g. subtalar_angle_r)")
     ap.add_argument("--out", default="results/standing_rate.csv")
-    ap.add_argument("--frames", metavar="DIR", help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
+    ap.add_argument("--frames", metavar="DIR",
+                    help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
+    ap.add_argument("--resume", action="store_true",
+                    help="leave out the seeds --out already has a row for at these settings (a long run in parts)")
     a = ap.parse_args()
+    if a.resume and (a.condition or a.profile):
+        ap.error("--resume takes neither --condition nor --profile: the rows do not record them whole")
     from hbc.core.errors import HbcError
 
     with tempfile.TemporaryDirectory() as folder:  # bad contact settings or held joints say so before any trial runs
@@ -78,7 +90,13 @@ def main():
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     if a.frames:
         os.makedirs(a.frames, exist_ok=True)
-    seeds = seed_list(a.seeds) if a.seeds else range(a.first_seed, a.first_seed + a.trials)
+    seeds = seed_list(a.seeds) if a.seeds else list(range(a.first_seed, a.first_seed + a.trials))
+    if a.resume and os.path.exists(a.out):
+        done = done_seeds(read_rows(a.out), a.model, a.duration, " ".join(a.set), " ".join(a.contact), " ".join(a.hold))
+        print(f"{len(done & set(seeds))} of {len(seeds)} seeds already in {a.out}")
+        seeds = [s for s in seeds if s not in done]
+    if not seeds:
+        return 0
     with ProcessPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames,
                           tuple(a.contact), tuple(a.hold)) for s in seeds]

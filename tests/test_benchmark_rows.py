@@ -191,3 +191,18 @@ def test_an_arm_is_named_by_its_contact_settings_and_held_joints():
     assert arm_of({"contact": "impratio=10", "settings": "cost.imitation=100"}) == "impratio=10 cost.imitation=100"
     held = {"contact": "", "settings": "cost.imitation=100", "held": "subtalar_angle_r subtalar_angle_l"}
     assert arm_of(held) == "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"  # not pooled with I
+
+
+def test_a_resumed_standing_rate_run_leaves_out_only_the_seeds_it_has_at_its_settings():
+    from standing_rate import done_seeds
+
+    def row(seed, settings="", held="", duration="60.0"):
+        return {"model": "myofullbody", "seed": str(seed), "duration": duration, "settings": settings, "contact": "",
+                "held": held}
+
+    rows = [row(101), row(102, "cost.heading=100"), row(103, held="subtalar_angle_r"), row(104, duration="5.0"),
+            row(105)]
+    assert done_seeds(rows, "myofullbody", 60, "", "", "") == {101, 105}
+    assert done_seeds(rows, "myofullbody", 60, "cost.heading=100", "", "") == {102}
+    assert done_seeds(rows, "myofullbody", 60, "", "", "subtalar_angle_r") == {103}
+    assert done_seeds(rows, "ms-human-700", 60, "", "", "") == set()
