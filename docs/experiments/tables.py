@@ -341,6 +341,33 @@ def long_standing(name: str, arms: dict[str, str]) -> str:
                   "stance at 1 s → largest (median)", "heels off the ground (median)"], rows)
 
 
+def training_seeds(arm: str, against: dict[str, str], reference: str = "baselines_dynsyn_sac_20seeds.csv") -> str:
+    """A learned baseline's policies over training seeds (benchmarks/training_seed_stats.py): per
+    agent, each policy's median standing time over its evaluation seeds, the arm against each
+    other arm paired by training seed, and against passive on the same evaluation seeds; mean
+    difference, 95 % t-interval, policies longer, exact sign-flip p. against: label -> rows."""
+    sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
+    from training_seed_stats import paired_over_seeds, policy_medians, reference_differences
+
+    def diff(r):
+        return (f"{r['effect']:+.3f} [{r['ci_low']:+.3f}, {r['ci_high']:+.3f}], {r['longer']} of {r['n']}, "
+                f"p = {p_value(r['p_value'])}").replace("-", "−")
+
+    rows = read(arm)
+    passive = {int(r["seed"]): float(r["standing_time"]) for r in read(reference) if r["agent"] == "passive"}
+    out = []
+    for agent, name in (("sac", "SAC"), ("dynsyn", "DynSyn")):
+        medians = policy_medians(rows, agent)
+        cells = [name, ", ".join(f"{m:.3f}" for m in medians.values()), f"{statistics.median(medians.values()):.3f}"]
+        cells += [diff(paired_over_seeds(medians, policy_medians(read(other), agent))) for other in against.values()]
+        d = reference_differences(rows, agent, passive)
+        out.append(cells + [diff(paired_over_seeds(d, dict.fromkeys(d, 0.0)))])
+    seeds = sorted({int(r["train_seed"]) for r in rows})
+    header = ["agent", f"per-policy median (s), training seeds {seeds[0]}-{seeds[-1]}", "median of the policies"]
+    header += [f"{label}, paired by training seed (s)" for label in against]
+    return table(header + ["against passive, paired (s)"], out)
+
+
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
         "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
@@ -397,6 +424,15 @@ TABLES = {
     "push_curves_defaults_three_directions": lambda: push_curves(
         "push_curve_myofullbody_defaults_{direction}_20seeds_trials.csv", ["forward", "left", "backward"],
         {"forward": (13, 28), "left": (15, 25), "backward": (22, 34)}),
+    "training_seeds_arm_a": lambda: training_seeds("learned_baselines_4000_8_training_seeds.csv", {}),
+    "training_seeds_arm_b": lambda: training_seeds("learned_baselines_4000_8_training_seeds_unhealthy_bonus100.csv",
+                                                   {"B − A": "learned_baselines_4000_8_training_seeds.csv"}),
+    "training_seeds_arm_c": lambda: training_seeds("learned_baselines_4000_8_training_seeds_ratio_80_4.csv",
+                                                   {"C − A": "learned_baselines_4000_8_training_seeds.csv"}),
+    "training_seeds_arm_d": lambda: training_seeds(
+        "learned_baselines_4000_8_training_seeds_dynsyn_configuration.csv",
+        {"D − C": "learned_baselines_4000_8_training_seeds_ratio_80_4.csv",
+         "D − A": "learned_baselines_4000_8_training_seeds.csv"}),
 }
 
 
