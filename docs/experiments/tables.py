@@ -368,6 +368,28 @@ def training_seeds(arm: str, against: dict[str, str], reference: str = "baseline
     return table(header + ["against passive, paired (s)"], out)
 
 
+def baseline_controllers(name: str, labels: dict[str, str]) -> str:
+    """Standing time per controller of benchmarks/learned_baselines.py's rows (with the
+    controllers that need no training), one row per agent, action map and budget: median
+    [IQR] and range over the evaluation seeds; for a controller some of whose trials stood,
+    how many reached the limit instead of the IQR."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in read(name):
+        groups.setdefault((r["agent"], r["action_map"], int(r["timesteps"])), []).append(r)
+    out = []
+    order = list(labels)
+    for (agent, action_map, budget), rows in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), g[0][2])):
+        times = sorted(num(r["standing_time"]) for r in rows)
+        stood = sum(r["outcome"] == "stood" for r in rows)
+        q1, _, q3 = statistics.quantiles(times, n=4, method="inclusive")
+        spread = f"({stood} of {len(rows)} to the limit)" if stood else f"[{q1:.3f}, {q3:.3f}]"
+        centre = statistics.median(times)
+        out.append([labels[agent], f"{budget:,}" if budget else "—", action_map or "—",
+                    f"{centre:.1f} {spread}" if stood else f"{centre:.3f} {spread}",
+                    f"{times[0]:.3f}-{times[-1]:.3f}" if not stood else f"{times[0]:.2f}-{times[-1]:.1f}"])
+    return table(["controller", "budget", "action map", "standing time, median [IQR] (s)", "range (s)"], out)
+
+
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
         "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
@@ -433,6 +455,9 @@ TABLES = {
         "learned_baselines_4000_8_training_seeds_dynsyn_configuration.csv",
         {"D − C": "learned_baselines_4000_8_training_seeds_ratio_80_4.csv",
          "D − A": "learned_baselines_4000_8_training_seeds.csv"}),
+    "baselines_myofullbody_20seeds": lambda: baseline_controllers("baselines_dynsyn_sac_20seeds.csv", {
+        "hbc": "HBC (the defaults then)", "passive": "passive", "posture": "posture hold", "sac": "SAC",
+        "dynsyn": "DynSyn"}),
 }
 
 
