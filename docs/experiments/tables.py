@@ -390,6 +390,29 @@ def baseline_controllers(name: str, labels: dict[str, str]) -> str:
     return table(["controller", "budget", "action map", "standing time, median [IQR] (s)", "range (s)"], out)
 
 
+def drift_trials(name: str, trials: list[tuple[str, str, str]]) -> str:
+    """60 s trials of benchmarks/standing_drift.py's rows, one table row each: how far the
+    feet stepped and slipped, the stance widened, the pelvis turned and the hips rotated.
+    trials: (label, seed, the rows' settings) in the table's order."""
+    rows = read(name)
+    out = []
+    for label, seed, settings in trials:
+        r, = (r for r in rows if r["seed"] == seed and r["settings"] == settings)
+        past = num(r["stance_past_bound_s"])
+        out.append([label, "yes" if r["outcome"] == "stood" else f"fell at {num(r['onset']):.1f} s", r["foot_steps"],
+                    f"{num(r['stance_1s_mm']):.0f} → {num(r['stance_max_mm']):.0f} mm",
+                    f"{past:.1f} s" if math.isfinite(past) else "never",
+                    f"{num(r['yaw_max_deg']):.0f}°", f"{num(r['hip_rotation_max_deg']):.0f}°",
+                    f"{num(r['heels_off_pct']):.1f} %", f"{num(r['foot_slip_mm']):.0f} mm"])
+    return table(["trial", "stood", "foot steps", "stance at 1 s → largest", "stance past 22.5 cm at",
+                  "pelvis yaw, largest", "hip rotation off q_ref, largest", "heels off", "foot slip"], out)
+
+
+MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
+MS_BEFORE_60S = "ms-human-700 defaults (24 particles, λ 0.1), 60 s"
+MS_TERMS_60S = "ms-human-700, heading 30, stance 100 (MyoFullBody's terms), otherwise the defaults then"
+
+
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
         "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
@@ -417,7 +440,7 @@ TABLES = {
     "claims_ms-human-700_20pairs": lambda: claims("claims_ms-human-700_20pairs.csv"),
     "claims_default_study_2026-12-14": lambda: claims("default_study_2026-12-14_claims.csv"),
     "long_standing_myofullbody_60s_horizons": lambda: long_standing("long_standing_myofullbody_60s.csv", {
-        "the defaults then (0.6 s + terminal 0.2 s)": "defaults (0.6 s + terminal 0.2 s)",
+        "the defaults then (0.6 s + terminal 0.2 s)": "the defaults then (0.6 s + terminal 0.2 s)",
         "0.8 s horizon, no terminal term": "planner.horizon=0.8 planner.terminal_time=0"}),
     "push_levels_forward_20seeds": lambda: push_levels("push_curve_myofullbody_forward_20seeds"),
     "push_levels_backward_high_10seeds": lambda: push_levels("push_curve_myofullbody_backward_high_10seeds"),
@@ -458,6 +481,16 @@ TABLES = {
     "baselines_myofullbody_20seeds": lambda: baseline_controllers("baselines_dynsyn_sac_20seeds.csv", {
         "hbc": "HBC (the defaults then)", "passive": "passive", "posture": "posture hold", "sac": "SAC",
         "dynsyn": "DynSyn"}),
+    "drift_ms-human-700_60s_defaults": lambda: drift_trials("long_standing_terms_screens.csv", [
+        (f"{seed}{label}", seed, settings) for seed in ("101", "102", "103", "104", "105", "106")
+        for label, settings in ((", the defaults then", MS_DEFAULTS_60S), (", 0.8 s horizon, λ 0.1", MS_BEFORE_60S))
+        if seed in ("101", "102") or settings == MS_DEFAULTS_60S]),
+    "drift_ms-human-700_60s_terms_screen": lambda: drift_trials("long_standing_terms_screens.csv", [
+        (f"{seed}{label}", seed, settings) for seed in ("101", "105", "102", "103")
+        for label, settings in ((", with the terms", MS_TERMS_60S), (", defaults", MS_DEFAULTS_60S))]),
+    "drift_ms-human-700_60s_terms_rest": lambda: drift_trials("long_standing_terms_screens.csv", [
+        (f"{seed}{label}", seed, settings) for seed in ("104", "106")
+        for label, settings in ((", with the terms", MS_TERMS_60S), (", defaults", MS_DEFAULTS_60S))]),
 }
 
 
