@@ -408,6 +408,54 @@ def drift_trials(name: str, trials: list[tuple[str, str, str]]) -> str:
                   "pelvis yaw, largest", "hip rotation off q_ref, largest", "heels off", "foot slip"], out)
 
 
+def exo_variants(name: str, variants: dict[str, str]) -> str:
+    """Device variants of benchmarks/exo_mechanisms.py's rows: how many of their seeds stood
+    with the 95 % Wilson interval, the mean standing time, and the device's torque after the
+    push. variants: label -> the rows' `variant`."""
+    from hbc.analysis.statistics import wilson
+    out = []
+    for label, variant in variants.items():
+        rows = [r for r in read(name) if r["variant"] == variant]
+        stood = sum(r["outcome"] in ("stood", "quiet") for r in rows)
+        w = wilson(stood, len(rows))
+        torque = [num(r["torque_mean"]) for r in rows if math.isfinite(num(r["torque_mean"]))]
+        peak = [num(r["torque_max"]) for r in rows if math.isfinite(num(r["torque_max"]))]
+        at_limit = [num(r["at_limit_share"]) for r in rows if math.isfinite(num(r["at_limit_share"]))]
+        device = [f"{statistics.median(torque):.1f} N·m ({min(torque):.1f}-{max(torque):.1f})",
+                  f"{statistics.median(peak):.1f} ({max(peak):.1f}) N·m", f"{sum(x > 0 for x in at_limit)}"] \
+            if torque else ["", "", ""]
+        out.append([label, str(stood), f"{w['ci_low']:.2f}-{w['ci_high']:.2f}",
+                    f"{statistics.mean(num(r['standing_time']) for r in rows):.2f} s"] + device)
+    return table(["variant", f"stood of {len(rows)}", "Wilson 95 %", "mean standing time",
+                  "device's mean \\|τ\\| after the push, median (range)", "its peak \\|τ\\|, median (largest)",
+                  "trials reaching the torque limit"], out)
+
+
+def exo_pairs(name: str, comparisons: dict[str, tuple[str, str]]) -> str:
+    """Device variants paired by seed (benchmarks/paired_rates.py --variants): the seeds the
+    first variant saved and lost against the second, the exact McNemar p, and the standing
+    time's mean difference with its t interval and the Wilcoxon p. comparisons: label ->
+    (variant, against)."""
+    from scipy import stats
+
+    from hbc.analysis.statistics import paired_outcomes
+    rows = read(name)
+    out = []
+    for label, (new, old) in comparisons.items():
+        by_seed = {v: {r["seed"]: r for r in rows if r["variant"] == v} for v in (new, old)}
+        pairs = [{"outcome_without": by_seed[old][s]["outcome"], "outcome_with": by_seed[new][s]["outcome"],
+                  "standing_without": num(by_seed[old][s]["standing_time"]),
+                  "standing_with": num(by_seed[new][s]["standing_time"])} for s in by_seed[new] if s in by_seed[old]]
+        r = paired_outcomes(pairs)
+        diff = [q["standing_with"] - q["standing_without"] for q in pairs]
+        wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
+        gain = (f"{r['standing_gain_mean']:+.2f} s [{r['standing_gain_low']:+.2f}, {r['standing_gain_high']:+.2f}], "
+                f"p = {p_value(wp)}").replace("-", "−")
+        out.append([label, f"{r['only_with']} / {r['only_without']}", p_value(r["mcnemar_p"]), gain])
+    return table(["comparison, paired by seed", "saved / lost", "McNemar p", "standing time"], out)
+
+
+EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
 MS_BEFORE_60S = "ms-human-700 defaults (24 particles, λ 0.1), 60 s"
 MS_TERMS_60S = "ms-human-700, heading 30, stance 100 (MyoFullBody's terms), otherwise the defaults then"
@@ -491,6 +539,21 @@ TABLES = {
     "drift_ms-human-700_60s_terms_rest": lambda: drift_trials("long_standing_terms_screens.csv", [
         (f"{seed}{label}", seed, settings) for seed in ("104", "106")
         for label, settings in ((", with the terms", MS_TERMS_60S), (", defaults", MS_DEFAULTS_60S))]),
+    "exo_mechanisms_variants": lambda: exo_variants(EXO_MECHANISMS, {
+        "none": "none", "zero (q*_t planned, no torque)": "zero", "tuned (kd_t 20)": "tuned", "kd_t 5": "kd_t5",
+        "kd_t 60": "kd_t60", "strong (every gain × 3)": "strong"}),
+    "exo_mechanisms_pairs": lambda: exo_pairs(EXO_MECHANISMS, {
+        "tuned − none": ("tuned", "none"), "zero − none (what planning q*_t costs)": ("zero", "none"),
+        "zero − tuned (what the torque gives)": ("zero", "tuned"), "kd_t 5 − tuned": ("kd_t5", "tuned"),
+        "kd_t 60 − tuned": ("kd_t60", "tuned"), "strong − tuned": ("strong", "tuned"),
+        "kd_t 5 − none": ("kd_t5", "none")}),
+    "exo_terms_variants": lambda: exo_variants(EXO_MECHANISMS, {
+        "none": "none", "tuned (w 0.31)": "tuned", "tilt only (w 1)": "tilt_only", "joint only (w 0)": "joint_only"}),
+    "exo_terms_pairs": lambda: exo_pairs(EXO_MECHANISMS, {
+        "tilt only − tuned": ("tilt_only", "tuned"), "joint only − tuned": ("joint_only", "tuned"),
+        "tilt only − none": ("tilt_only", "none"), "joint only − none": ("joint_only", "none"),
+        "tilt only − zero torque": ("tilt_only", "zero"), "joint only − zero torque": ("joint_only", "zero"),
+        "joint only − tilt only": ("joint_only", "tilt_only")}),
 }
 
 
