@@ -408,6 +408,12 @@ def drift_trials(name: str, trials: list[tuple[str, str, str]]) -> str:
                   "pelvis yaw, largest", "hip rotation off q_ref, largest", "heels off", "foot slip"], out)
 
 
+def standing_gain(paired: dict, wilcoxon_p: float) -> str:
+    """paired_outcomes' mean standing-time difference with its t interval, and the Wilcoxon p."""
+    return (f"{paired['standing_gain_mean']:+.2f} s [{paired['standing_gain_low']:+.2f}, "
+            f"{paired['standing_gain_high']:+.2f}], p = {p_value(wilcoxon_p)}").replace("-", "−")
+
+
 def exo_variants(name: str, variants: dict[str, str]) -> str:
     """Device variants of benchmarks/exo_mechanisms.py's rows: how many of their seeds stood
     with the 95 % Wilson interval, the mean standing time, and the device's torque after the
@@ -449,10 +455,46 @@ def exo_pairs(name: str, comparisons: dict[str, tuple[str, str]]) -> str:
         r = paired_outcomes(pairs)
         diff = [q["standing_with"] - q["standing_without"] for q in pairs]
         wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
-        gain = (f"{r['standing_gain_mean']:+.2f} s [{r['standing_gain_low']:+.2f}, {r['standing_gain_high']:+.2f}], "
-                f"p = {p_value(wp)}").replace("-", "−")
-        out.append([label, f"{r['only_with']} / {r['only_without']}", p_value(r["mcnemar_p"]), gain])
+        out.append([label, f"{r['only_with']} / {r['only_without']}", p_value(r["mcnemar_p"]), standing_gain(r, wp)])
     return table(["comparison, paired by seed", "saved / lost", "McNemar p", "standing time"], out)
+
+
+def paired_settings(arms: dict[str, str], seeds: range, cpu_seeds: range | None = None) -> str:
+    """Settings run on the same seeds (benchmarks/standing_rate.py rows, one file an arm),
+    each paired by seed against the first arm as benchmarks/paired_rates.py does: how many
+    stood (95 % Wilson interval, the seeds), the seeds lost and saved, the exact McNemar p,
+    the standing time's mean difference (t interval, Wilcoxon p) and the CPU seconds a trial
+    (mean and range, over cpu_seeds if given). An arm that ran fewer seeds is counted
+    over its own and not paired. arms: label -> rows file."""
+    from scipy import stats
+
+    from hbc.analysis.statistics import paired_outcomes, wilson
+    wanted = {str(s) for s in seeds}
+    trials = {label: {r["seed"]: r for r in read(name) if r["seed"] in wanted} for label, name in arms.items()}
+    reference = next(iter(arms))
+    out = []
+    for label, rows in trials.items():
+        stood = sorted((int(s) for s, r in rows.items() if r["outcome"] in ("stood", "quiet")))
+        w = wilson(len(stood), len(rows))
+        cells = [label, f"{len(stood)} of {len(rows)} [{w['ci_low']:.2f}, {w['ci_high']:.2f}] "
+                        f"({', '.join(map(str, stood)) or 'none'})"]
+        if label == reference or len(rows) < len(wanted):
+            cells += ["", "", ""]
+        else:
+            ref = trials[reference]
+            pairs = [{"outcome_without": ref[s]["outcome"], "outcome_with": rows[s]["outcome"],
+                      "standing_without": num(ref[s]["standing_time"]), "standing_with": num(rows[s]["standing_time"])}
+                     for s in sorted(rows, key=int)]
+            r = paired_outcomes(pairs)
+            diff = [q["standing_with"] - q["standing_without"] for q in pairs]
+            wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
+            cells += [f"{r['only_without']} / {r['only_with']}", p_value(r["mcnemar_p"]), standing_gain(r, wp)]
+        cpu = [num(r["cpu_s"]) for s, r in rows.items() if cpu_seeds is None or int(s) in cpu_seeds]
+        cells.append(f"{statistics.mean(cpu):.0f} ({min(cpu):.0f}-{max(cpu):.0f})")
+        out.append(cells)
+    cpu_label = "CPU s a trial, mean (range)" + (f", seeds {cpu_seeds[0]}-{cpu_seeds[-1]}" if cpu_seeds else "")
+    return table(["settings", f"stood of {len(wanted)} [95 % Wilson] (seeds)", f"against {reference}: lost / saved",
+                  "McNemar p", f"standing time − {reference}", cpu_label], out)
 
 
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
@@ -554,6 +596,19 @@ TABLES = {
         "tilt only − none": ("tilt_only", "none"), "joint only − none": ("joint_only", "none"),
         "tilt only − zero torque": ("tilt_only", "zero"), "joint only − zero torque": ("joint_only", "zero"),
         "joint only − tilt only": ("joint_only", "tilt_only")}),
+    "ms-human-700_push_settings_11seeds": lambda: paired_settings({
+        "the old defaults": "perf_ms-human-700_moving_0.8s_push.csv",
+        "welded arms, 0.8 s, 0.1 s, λ = 0.1 (the profile's defaults then)": "perf_ms-human-700_default_0.8s_push.csv",
+        "welded, 0.6 s + 0.2 s, 0.12 s, λ = 3 (the candidate)": "perf_ms-human-700_h06_t02_e012_lam3_push.csv",
+        "welded, 0.8 s, 0.1 s, λ = 0.1, 3.2 ms rollout step": "perf_ms-human-700_rollout_dt32_push.csv",
+        "welded, 0.6 s + 0.2 s, 0.1 s, λ = 3 (stopped after 4 seeds)":
+            "perf_ms-human-700_h06_t02_e01_lam3_push_4seeds.csv",
+    }, range(1, 12)),
+    "ms-human-700_push_settings_20seeds": lambda: paired_settings({
+        "the old defaults": "perf_ms-human-700_moving_0.8s_push.csv",
+        "welded, 0.8 s, 0.1 s, λ = 0.1 (the profile then)": "perf_ms-human-700_default_0.8s_push.csv",
+        "welded, 0.6 s + 0.2 s, 0.12 s, λ = 3 (the candidate)": "perf_ms-human-700_h06_t02_e012_lam3_push.csv",
+    }, range(1, 21), range(15, 21)),
 }
 
 
