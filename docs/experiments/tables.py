@@ -497,6 +497,54 @@ def paired_settings(arms: dict[str, str], seeds: range, cpu_seeds: range | None 
                   "McNemar p", f"standing time − {reference}", cpu_label], out)
 
 
+def study_trials(name: str, labels: dict[str, str], compare: tuple[str, str] | None = None) -> str:
+    """A study's trials per condition (the workflow's trials table as committed): how many,
+    how many stood and fell, the mean fall duration where the rows have it (over the falls
+    that have one), the median foot
+    slip over the condition's trials; with compare (label, another run's trials file) that
+    run's stood count and slip beside. labels: condition -> its label, in the table's order."""
+    def per_condition(rows):
+        out = {}
+        for r in rows:
+            out.setdefault(r["condition"], []).append(r)
+        return out
+
+    def stood(trials):
+        return sum(r["outcome"] in ("stood", "quiet") for r in trials)
+
+    def slip(trials):
+        values = [num(r["foot_slip"]) for r in trials if math.isfinite(num(r.get("foot_slip")))]
+        return f"{statistics.median(values) * 1000:.0f} mm" if values else "–"
+
+    rows = read(name)
+    durations = "fall_duration" in rows[0]
+    conditions, other = per_condition(rows), per_condition(read(compare[1])) if compare else {}
+    out = []
+    for condition, label in labels.items():
+        trials = conditions[condition]
+        fell = [r for r in trials if r["outcome"] == "fell"]
+        cells = [label, str(len(trials)), str(stood(trials)), str(len(fell))]
+        if durations:
+            spans = [num(r["fall_duration"]) for r in fell if math.isfinite(num(r["fall_duration"]))]
+            cells.append(f"{statistics.mean(spans):.2f} s" if spans else "")
+        cells.append(slip(trials))
+        if compare:
+            them = other.get(condition, [])
+            cells.append(f"{stood(them)} of {len(them)}, {slip(them)}" if them else "–")
+        out.append(cells)
+    header = ["condition", "trials", "stood", "fell"] + (["mean fall duration"] if durations else [])
+    return table(header + ["foot slip, median"] + ([f"{compare[0]}: stood, foot slip"] if compare else []), out)
+
+
+def fall_summary(name: str, labels: dict[str, str]) -> str:
+    """The workflow's fall summary (results/tables/fall_summary.csv as committed), a row per
+    condition. labels: condition -> its label, in the table's order."""
+    rows = {r["condition"]: r for r in read(name)}
+    return table(["condition", "trials", "stood", "fell", "mean fall duration"],
+                 [[label, rows[c]["trials"], rows[c]["stood"], rows[c]["fell"],
+                   f"{num(rows[c]['mean_fall_duration']):.2f} s"] for c, label in labels.items()])
+
+
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
 MS_BEFORE_60S = "ms-human-700 defaults (24 particles, λ 0.1), 60 s"
@@ -609,6 +657,20 @@ TABLES = {
         "welded, 0.8 s, 0.1 s, λ = 0.1 (the profile then)": "perf_ms-human-700_default_0.8s_push.csv",
         "welded, 0.6 s + 0.2 s, 0.12 s, λ = 3 (the candidate)": "perf_ms-human-700_h06_t02_e012_lam3_push.csv",
     }, range(1, 21), range(15, 21)),
+    "default_study_2026-12-12": lambda: fall_summary("default_study_fall_summary.csv", {
+        "healthy": "healthy", "injured": "injured (left rectus femoris × 0.3)", "pushed": "pushed (3 × 120 N, 0.2 s)",
+        "exo_off": "exo_off (3 × 90 N)", "exo_on": "exo_on (the same pushes, tuned exoskeleton)"}),
+    "default_study_2026-12-14": lambda: study_trials("default_study_2026-12-14_trials.csv", {
+        "healthy": "healthy", "injured": "injured (left rectus femoris × 0.1)", "pushed": "pushed (3 × 120 N, 0.2 s)",
+        "exo_off": "exo_off (3 × 90 N)", "exo_on": "exo_on (the same pushes, tuned exoskeleton)"}),
+    "default_study_2026-12-15": lambda: study_trials("default_study_2026-12-15_trials.csv", {
+        "healthy": "healthy", "injured": "injured (left RF × 0.1)", "pushed": "pushed (3 × 120 N)",
+        "exo_off": "exo_off (3 × 90 N, random directions)", "exo_on": "exo_on (the same pushes, tuned device)"},
+        ("2026-12-14 run, older defaults", "default_study_2026-12-14_trials.csv")),
+    "default_study_2026-12-18": lambda: study_trials("default_study_2026-12-18_trials.csv", {
+        "healthy": "healthy", "injured": "injured (left RF × 0.1)", "pushed": "pushed (3 × 120 N)",
+        "exo_off": "exo_off (3 × 90 N)", "exo_on": "exo_on (the same pushes, tuned device)"},
+        ("2026-12-15 run", "default_study_2026-12-15_trials.csv")),
 }
 
 
