@@ -545,6 +545,30 @@ def fall_summary(name: str, labels: dict[str, str]) -> str:
                    f"{num(rows[c]['mean_fall_duration']):.2f} s"] for c, label in labels.items()])
 
 
+def learning_curve(stats_file: str, snapshots: dict[str, tuple[str, str]], against: str = "passive",
+                   interval: bool = True) -> str:
+    """A learning curve's snapshots against a controller that needs no training, from
+    benchmarks/learning_curve_stats.py's rows: per agent the snapshot's median standing time
+    and its paired difference (mean, bootstrap interval, seeds longer, Wilcoxon p).
+    snapshots: label -> (SAC's decisions, DynSyn's decisions) as the rows name them."""
+    rows = {(r["agent"], r["decisions"], r["compared"]): r for r in read(stats_file)}
+
+    def versus(r):
+        ci = f" [{num(r['ci_low']):+.3f}, {num(r['ci_high']):+.3f}]" if interval else ""
+        return (f"{num(r['effect']):+.3f}{ci}, {r['longer']} of {r['n']}, p = {p_value(num(r['p_value']))}"
+                ).replace("-", "−")
+
+    out = []
+    for label, decisions in snapshots.items():
+        cells = [label]
+        for agent, at in zip(("sac", "dynsyn"), decisions):
+            r = rows[(agent, at, against)]
+            cells += [f"{num(r['median']):.3f}", versus(r)]
+        out.append(cells)
+    return table(["decisions", "SAC median (s)", f"vs {against}", "DynSyn median (s)", f"vs {against}"], out)
+
+
+LEARNING_CURVE_STATS = "learning_curve_myofullbody_1M_ratio_80_4_stats.csv"
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
 MS_BEFORE_60S = "ms-human-700 defaults (24 particles, λ 0.1), 60 s"
@@ -671,6 +695,14 @@ TABLES = {
         "healthy": "healthy", "injured": "injured (left RF × 0.1)", "pushed": "pushed (3 × 120 N)",
         "exo_off": "exo_off (3 × 90 N)", "exo_on": "exo_on (the same pushes, tuned device)"},
         ("2026-12-15 run", "default_study_2026-12-15_trials.csv")),
+    "learning_curve_1M_ratio_snapshots": lambda: learning_curve(LEARNING_CURVE_STATS, {
+        f"{k}00k": (sac, dynsyn) for k, sac, dynsyn in (
+            (1, "100080", "100000"), (2, "200000", "200080"), (3, "300000", "300000"), (4, "400080", "400000"),
+            (5, "500080", "500080"), (6, "600000", "600080"), (7, "700000", "700000"), (8, "800000", "800080"),
+            (9, "900000", "900080"))}),
+    "learning_curve_1M_ratio_final": lambda: learning_curve(LEARNING_CURVE_STATS, {
+        "800k": ("800000", "800080"), "900k": ("900000", "900080"), "10⁶ (final)": ("1000000", "1000000"),
+        "pooled 600k-10⁶": ("pooled 600000-1000000 (5 snapshots)", "pooled 600080-1000000 (5 snapshots)")}),
 }
 
 
