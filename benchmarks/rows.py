@@ -54,23 +54,41 @@ def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ..
 
 def append_rows(futures, path, describe) -> list[dict]:
     """Append each future's row (a dict) to the CSV at path as it finishes, with a header if the
-    file is new, and print describe(row) with the count and an ETA. Returns the rows."""
-    rows, start = [], time.time()
-    with open(path, "a", newline="") as fh:
-        writer = None
+    file is new, and print describe(row) with the count and an ETA. Returns the rows. A file
+    whose header lacks a column of the new rows is first rewritten with that column (empty in
+    its old rows), so that a run resumed after a column was added stays one table."""
+    rows, start, fh, writer = [], time.time(), None, None
+    try:
         for fut in as_completed(futures):
             row = fut.result()
             rows.append(row)
             if writer is None:
-                writer = csv.DictWriter(fh, fieldnames=list(row))
-                if fh.tell() == 0:
+                header = csv_header(path)
+                columns = header + [k for k in row if k not in header]
+                if header and columns != header:
+                    write_rows(path, [dict.fromkeys(columns, "") | r for r in read_rows(path)])
+                fh = open(path, "a", newline="")
+                writer = csv.DictWriter(fh, fieldnames=columns, restval="")
+                if not header:
                     writer.writeheader()
             writer.writerow(row)
             fh.flush()
             wall = time.time() - start
             eta = wall / len(rows) * (len(futures) - len(rows))
             print(f"[{len(rows)}/{len(futures)}, {wall:.0f} s, ETA {eta:.0f} s] {describe(row)}", flush=True)
+    finally:
+        if fh is not None:
+            fh.close()
     return rows
+
+
+def csv_header(path) -> list[str]:
+    """The columns of the CSV at path; none when it is missing or empty."""
+    try:
+        with open(path, newline="") as fh:
+            return next(csv.reader(fh), [])
+    except FileNotFoundError:
+        return []
 
 
 def read_rows(path) -> list[dict]:

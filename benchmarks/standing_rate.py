@@ -4,7 +4,8 @@ python benchmarks/standing_rate.py --model myofullbody --trials 20 --duration 5 
 python benchmarks/standing_rate.py --model ms-human-700 --model-path ../shared/models/ms-human-700/mj_fullbody_simple.xml
 
 Each trial runs in its own process with one rollout thread; a summary row per trial is
-appended to --out (CSV) as it finishes.
+appended to --out (CSV) as it finishes, with the CPU it ran on (`machine`: trials compare side
+by side only on one kind of CPU).
 """
 
 import argparse
@@ -23,6 +24,7 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
 
     from hbc.core.config import apply_overrides
     from hbc.model.condition import Condition
+    from hbc.records.environment import machine
     from hbc.study.runner import run_seeds
     from hbc.trial.setup import prepare
     from hbc.trial.standing import COLUMNS
@@ -43,7 +45,7 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
                                "stance_spread_change", *COLUMNS, "wall_time", "plans", "sim_steps", "config_hash")}
     return {**out, "cpu_s": cpu, "sim_s_per_cpu_s": row["sim_steps"] * setup.model.opt.timestep / cpu,
             "settings": " ".join(overrides), "contact": " ".join(contact), "held": " ".join(hold),
-            "profile": "" if contact or hold else profile_path or ""}
+            "profile": "" if contact or hold else profile_path or "", "machine": machine()["cpu"]}
 
 
 def done_seeds(rows: list[dict], model: str, duration: float, settings: str, contact: str, held: str) -> set[int]:

@@ -38,6 +38,18 @@ def test_rows_are_appended_under_one_header(tmp_path, capsys):
     assert "[2/2," in capsys.readouterr().out
 
 
+def test_rows_with_a_new_column_are_appended_to_an_older_file_as_one_table(tmp_path):
+    out = tmp_path / "rows.csv"
+    with ThreadPoolExecutor(1) as pool:
+        append_rows([pool.submit(dict, seed=1, outcome="stood")], out, lambda r: "x")
+        append_rows([pool.submit(dict, seed=2, outcome="fell", machine="cpu A")], out, lambda r: "x")
+        append_rows([pool.submit(dict, seed=3, outcome="stood")], out, lambda r: "x")
+    rows = read_rows(out)
+    assert [(r["seed"], r["outcome"], r["machine"]) for r in rows] == [("1", "stood", ""), ("2", "fell", "cpu A"),
+                                                                        ("3", "stood", "")]
+    assert out.read_text().count("seed,outcome") == 1
+
+
 def test_rows_are_written_whole_with_every_column(tmp_path):
     out = tmp_path / "rows.csv"
     write_rows(out, [{"seed": 1, "outcome": "stood"}, {"seed": 2, "outcome": "fell", "error": "diverged"}])

@@ -60,13 +60,20 @@ def package_versions() -> dict[str, str]:
 def machine() -> dict[str, str]:
     """The interpreter and the CPU a trial ran on: with the same versions, another machine may
     round differently, and a pushed trial near its threshold then flips."""
-    cpu = platform.processor() or "unknown"
+    cpu, fields = platform.processor() or "unknown", {}
     try:
         with open("/proc/cpuinfo") as f:
-            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
+            for line in f:
+                key, _, value = line.partition(":")
+                if not key.strip():
+                    break  # the first processor's block is enough
+                fields.setdefault(key.strip(), value.strip())
     except OSError:
         pass
-    return {"python": platform.python_version(), "cpu": f"{cpu} ({platform.machine()})"}
+    cpu = fields.get("model name", cpu)
+    # a model name can cover several chips ("AMD EPYC"); family and model tell them apart
+    chip = ", ".join(f"{k} {fields[k]}" for k in ("cpu family", "model") if k in fields)
+    return {"python": platform.python_version(), "cpu": f"{cpu} ({chip + ', ' if chip else ''}{platform.machine()})"}
 
 
 def versions() -> dict[str, str]:
