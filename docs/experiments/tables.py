@@ -568,6 +568,28 @@ def learning_curve(stats_file: str, snapshots: dict[str, tuple[str, str]], again
     return table(["decisions", "SAC median (s)", f"vs {against}", "DynSyn median (s)", f"vs {against}"], out)
 
 
+def snapshot_medians(columns: dict[str, tuple[str, str]], snapshots: dict[str, int], within: int = 1000) -> str:
+    """Policy snapshots' standing times (benchmarks/learning_curve.py's rows), median (range)
+    over the evaluation seeds, a row per snapshot and a column per training. A snapshot is the
+    one whose decisions lie within `within` of the row's; a training without one leaves the
+    cell empty. columns: label -> (rows file, agent); snapshots: label -> decisions."""
+    times: dict[str, dict[int, list[float]]] = {}
+    for label, (name, agent) in columns.items():
+        for r in read(name):
+            if r["agent"] == agent:
+                times.setdefault(label, {}).setdefault(int(r["decisions"]), []).append(num(r["standing_time"]))
+
+    def cell(label, decisions):
+        near = [d for d in times.get(label, {}) if abs(d - decisions) <= within]
+        if not near:
+            return ""
+        v = times[label][near[0]]
+        return f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
+
+    return table(["decisions"] + list(columns),
+                 [[label] + [cell(c, decisions) for c in columns] for label, decisions in snapshots.items()])
+
+
 LEARNING_CURVE_STATS = "learning_curve_myofullbody_1M_ratio_80_4_stats.csv"
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
@@ -703,6 +725,13 @@ TABLES = {
     "learning_curve_1M_ratio_final": lambda: learning_curve(LEARNING_CURVE_STATS, {
         "800k": ("800000", "800080"), "900k": ("900000", "900080"), "10⁶ (final)": ("1000000", "1000000"),
         "pooled 600k-10⁶": ("pooled 600000-1000000 (5 snapshots)", "pooled 600080-1000000 (5 snapshots)")}),
+    "learning_curve_episode_ends": lambda: snapshot_medians({
+        "SAC `body_touch`": ("learning_curve_myofullbody_1M.csv", "sac"),
+        "SAC `unhealthy`": ("learning_curve_myofullbody_1M_unhealthy.csv", "sac"),
+        "DynSyn `body_touch`": ("learning_curve_myofullbody_1M.csv", "dynsyn"),
+        "DynSyn `unhealthy`": ("learning_curve_myofullbody_1M_unhealthy.csv", "dynsyn")},
+        {"10,008 (8 gradient steps: learning starts at 10,000)": 10008, "20,000": 20000, "30,000": 30000,
+         "40,000": 40000, "50,000": 50000, "60,000": 60000}, within=400),
 }
 
 
