@@ -590,6 +590,37 @@ def snapshot_medians(columns: dict[str, tuple[str, str]], snapshots: dict[str, i
                  [[label] + [cell(c, decisions) for c in columns] for label, decisions in snapshots.items()])
 
 
+def snapshot_pairs(name: str, snapshots: dict[str, str], other: tuple[str, str, dict[str, str]],
+                   reference: str = "baselines_dynsyn_sac_20seeds.csv") -> str:
+    """One snapshot per agent (benchmarks/learning_curve.py's rows) against passive and against
+    another training's snapshot, paired by evaluation seed: the mean difference with its 95 %
+    t interval, seeds longer, Wilcoxon p. snapshots: agent -> decisions; other: (its label, its
+    rows file, agent -> decisions)."""
+    from scipy import stats
+
+    def times(rows_file, agent, decisions):
+        return {r["seed"]: num(r["standing_time"]) for r in read(rows_file)
+                if r["agent"] == agent and r["decisions"] == decisions}
+
+    def versus(a, b):
+        d = [a[s] - b[s] for s in a if s in b]
+        low, high = stats.t.interval(0.95, len(d) - 1, statistics.mean(d), stats.sem(d))
+        return (f"{statistics.mean(d):+.3f} [{low:+.3f}, {high:+.3f}], {sum(x > 0 for x in d)} of {len(d)}, "
+                f"p = {p_value(stats.wilcoxon(d).pvalue)}").replace("-", "−")
+
+    passive = {r["seed"]: num(r["standing_time"]) for r in read(reference) if r["agent"] == "passive"}
+    label, other_file, other_snapshots = other
+    out = []
+    for agent, decisions in snapshots.items():
+        mine, theirs = times(name, agent, decisions), times(other_file, agent, other_snapshots[agent])
+        v = list(mine.values())
+        out.append([{"sac": "SAC", "dynsyn": "DynSyn"}[agent], f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})",
+                    versus(mine, passive),
+                    f"{versus(mine, theirs)} ({statistics.median(theirs.values()):.3f} s)"])
+    return table(["agent", "median (range) (s)", f"against passive ({statistics.median(passive.values()):.3f} s)",
+                  f"against {label}"], out)
+
+
 LEARNING_CURVE_STATS = "learning_curve_myofullbody_1M_ratio_80_4_stats.csv"
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
@@ -732,6 +763,9 @@ TABLES = {
         "DynSyn `unhealthy`": ("learning_curve_myofullbody_1M_unhealthy.csv", "dynsyn")},
         {"10,008 (8 gradient steps: learning starts at 10,000)": 10008, "20,000": 20000, "30,000": 30000,
          "40,000": 40000, "50,000": 50000, "60,000": 60000}, within=400),
+    "learning_curve_ratio_at_100k": lambda: snapshot_pairs(
+        "learning_curve_myofullbody_1M_ratio_80_4.csv", {"sac": "100080", "dynsyn": "100000"},
+        ("1 a decision at 100,000", "learning_curve_myofullbody_1M.csv", {"sac": "100099", "dynsyn": "100045"})),
 }
 
 
