@@ -614,8 +614,8 @@ def snapshot_pairs(name: str, snapshots: dict[str, str], other: tuple[str, str, 
     for agent, decisions in snapshots.items():
         mine, theirs = times(name, agent, decisions), times(other_file, agent, other_snapshots[agent])
         v = list(mine.values())
-        out.append([{"sac": "SAC", "dynsyn": "DynSyn"}[agent], f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})",
-                    versus(mine, passive),
+        out.append([{"sac": "SAC", "dynsyn": "DynSyn"}[agent],
+                    f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})", versus(mine, passive),
                     f"{versus(mine, theirs)} ({statistics.median(theirs.values()):.3f} s)"])
     return table(["agent", "median (range) (s)", f"against passive ({statistics.median(passive.values()):.3f} s)",
                   f"against {label}"], out)
