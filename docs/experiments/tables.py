@@ -282,10 +282,10 @@ def standing_arms(arms: dict[str, str]) -> str:
                   "CPU s a trial that stood", "sim s per CPU s (mean)", "speed vs the first arm"], rows)
 
 
-def pilot_trials(arms: dict[str, tuple[str, str]]) -> str:
+def pilot_trials(arms: dict[str, tuple[str, str]], seeds: set[str] | None = None) -> str:
     """A few trials per arm side by side, a row per measure and a column per arm, each cell
-    the arm's trials in seed order. arms: label -> (rows file of benchmarks/standing_rate.py,
-    the arm's name as benchmarks/quiet_standing.py gives it)."""
+    the arm's trials in seed order (those of `seeds` only, if given). arms: label -> (rows file
+    of benchmarks/standing_rate.py, the arm's name as benchmarks/quiet_standing.py gives it)."""
     sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
     from quiet_standing import arm_of
 
@@ -307,8 +307,8 @@ def pilot_trials(arms: dict[str, tuple[str, str]]) -> str:
                 ("heel distance off its start, mm", lambda r: value(num(r["heel_distance_change"]), 1000)),
                 ("pelvis yaw, largest", lambda r: f"{value(num(r['pelvis_yaw_max_deg']))}°"),
                 ("CPU s", lambda r: f"{num(r['cpu_s']):.0f}")]
-    trials = {label: sorted((r for r in read(name) if arm_of(r) == arm), key=lambda r: int(r["seed"]))
-              for label, (name, arm) in arms.items()}
+    trials = {label: sorted((r for r in read(name) if arm_of(r) == arm and (seeds is None or r["seed"] in seeds)),
+                            key=lambda r: int(r["seed"])) for label, (name, arm) in arms.items()}
     seeds = {", ".join(r["seed"] for r in rows) for rows in trials.values()}
     header = ["seeds " + " / ".join(sorted(seeds))] + list(arms)
     return table(header, [[what] + [", ".join(fmt(r) for r in trials[label]) for label in arms]
@@ -766,6 +766,15 @@ TABLES = {
     "learning_curve_ratio_at_100k": lambda: snapshot_pairs(
         "learning_curve_myofullbody_1M_ratio_80_4.csv", {"sac": "100080", "dynsyn": "100000"},
         ("1 a decision at 100,000", "learning_curve_myofullbody_1M.csv", {"sac": "100099", "dynsyn": "100045"})),
+    "posture_held_feet_myofullbody_60s_pilot": lambda: pilot_trials({
+        "I": ("posture_imitation_myofullbody_60s_pilot.csv",
+              "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=100"),
+        "M (I, subtalar held)": ("posture_held_feet_myofullbody_60s_pilot.csv",
+                                 "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
+        "N (M, `cost.heading=100`)": (
+            "posture_held_feet_myofullbody_60s_pilot.csv",
+            "cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 hold subtalar_angle_r subtalar_angle_l")},
+        seeds={"101"}),
 }
 
 
