@@ -621,6 +621,49 @@ def snapshot_pairs(name: str, snapshots: dict[str, str], other: tuple[str, str, 
                   f"against {label}"], out)
 
 
+def glutei(name: str) -> str:
+    """The push curve's gluteal activation with − without the device (the rule push_curve's
+    push_curve_glutei.csv as committed): quiet standing before the push, the response after it
+    over all levels and at each level, paired by seed."""
+    rows = []
+    for r in read(name):
+        if r["period"] == "before_push":
+            label = "quiet standing (before the push)"
+        else:
+            label = "after the push, until any fall, all levels" if r["level"] == "all" else \
+                f"after the push, {num(r['impulse']):.0f} N·s"
+        pp = [100 * num(r[k]) for k in ("without", "with", "difference", "ci_low", "ci_high")]
+        rows.append([label, r["pairs"], f"{pp[0]:.2f} %", f"{pp[1]:.2f} %", f"{pp[2]:+.2f} pp".replace("-", "−"),
+                     f"{pp[3]:+.2f}, {pp[4]:+.2f}".replace("-", "−"), p_value(num(r["p_value"])),
+                     f"{int(num(r['n_for_80_power'])):,}" if math.isfinite(num(r["n_for_80_power"])) else "–"])
+    return table(["period", "pairs", "without", "with", "with − without", "95 % (bootstrap)", "Wilcoxon p",
+                  "n for 80 % power"], rows)
+
+
+def curve_levels_side_by_side(name: str, columns: dict[str, tuple[str, str]]) -> str:
+    """A push curve's levels (the rule push_curve's <name>_levels.csv as committed), a row per
+    impulse and a column per direction and device: how many of the level's trials stood; and,
+    from <name>_trials.csv, per direction the (seed, level) pairs that only the device or only
+    its absence stood, with the exact McNemar p. columns: label -> (direction, device)."""
+    from hbc.analysis.statistics import exact_mcnemar
+    rows = read(f"{name}_levels.csv")
+    impulses = sorted({num(r["impulse"]) for r in rows})
+    cell = {(r["direction"], r["device"], num(r["impulse"])): f"{r['stood']} of {r['trials']}" for r in rows}
+    out = [[f"{x:g} N·s"] + [cell.get((d, dev, x), "") for d, dev in columns.values()] for x in impulses]
+    stood = {(r["condition"], r["seed"]): r["outcome"] in ("stood", "quiet") for r in read(f"{name}_trials.csv")}
+    pairs = []
+    for direction, device in columns.values():
+        if device == "none":
+            pairs.append("")
+            continue
+        keys = [(c, s) for c, s in stood if c.startswith(f"curve_{device}_{direction}_")]
+        both = [(stood[k], stood.get((k[0].replace(f"curve_{device}_", "curve_off_"), k[1]))) for k in keys]
+        only_device = sum(a and b is False for a, b in both)
+        only_none = sum(b and not a for a, b in both)
+        pairs.append(f"{only_device} / {only_none} (McNemar p = {p_value(exact_mcnemar(only_device, only_none))})")
+    return table(["impulse"] + list(columns), out + [["pairs device-only / none-only"] + pairs])
+
+
 LEARNING_CURVE_STATS = "learning_curve_myofullbody_1M_ratio_80_4_stats.csv"
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
@@ -775,6 +818,10 @@ TABLES = {
             "posture_held_feet_myofullbody_60s_pilot.csv",
             "cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 hold subtalar_angle_r subtalar_angle_l")},
         seeds={"101"}),
+    "push_curve_forward_glutei": lambda: glutei("push_curve_myofullbody_forward_20seeds_glutei.csv"),
+    "push_curve_sides_levels": lambda: curve_levels_side_by_side("push_curve_myofullbody_sides_10seeds", {
+        "backward, no device": ("backward", "none"), "backward, device": ("backward", "fixed"),
+        "left, no device": ("left", "none"), "left, device": ("left", "fixed")}),
 }
 
 
