@@ -89,7 +89,9 @@ def arm_summaries(name: str) -> dict[str, dict[str, dict]]:
 
 
 def cpu_seconds(names: str | tuple[str, ...], arm: str) -> str:
-    rows = [r for name in ((names,) if isinstance(names, str) else names) for r in read(name) if (" ".join(x for x in (r["contact"], r["settings"]) if x) or "defaults") == arm]
+    sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
+    from quiet_standing import arm_of
+    rows = [r for name in ((names,) if isinstance(names, str) else names) for r in read(name) if arm_of(r) == arm]
     cpu = [num(r["cpu_s"]) for r in rows]
     return f"{statistics.median(cpu):.0f} ({min(cpu):.0f}–{max(cpu):.0f})" if cpu else "–"
 
@@ -115,15 +117,17 @@ def contact_arms(summary_file: str, rows_file: str | None, arms: dict[str, str])
     return table(header, rows)
 
 
-def posture_arms(summary_file: str, rows_file: str, arms: dict[str, str]) -> str:
+def posture_arms(summary_file: str, rows_file: str | tuple[str, ...], arms: dict[str, str],
+                 slip_paired: bool = False) -> str:
     """Posture arms on one contact: per arm its standing, the pelvis tilt paired against the
-    first arm, the joints' medians, the slip and the speed."""
+    first arm, the joints' medians, the slip (paired too, with slip_paired) and the speed."""
     summaries = arm_summaries(summary_file)
     mm = lambda x: value(x, 1000.0)  # noqa: E731
     reference = next(iter(arms))
     header = ["arm", "stood", "quiet", "pelvis tilt, ° (median)", f"paired vs {reference}",
               "hip flexion, ° (median)", f"paired vs {reference}", "knee, ° (median)", "lumbar, ° (median)",
-              "settled slip, mm", "heels down, share", "CPU s a trial", f"speed vs {reference}"]
+              "settled slip, mm"] + ([f"paired vs {reference}"] if slip_paired else []) + [
+              "heels down, share", "CPU s a trial", f"speed vs {reference}"]
     rows = []
     for label, arm in arms.items():
         s = summaries[arm]
@@ -132,8 +136,10 @@ def posture_arms(summary_file: str, rows_file: str, arms: dict[str, str]) -> str
                      median_range(s, "pelvis_tilt_median_deg", value), paired(s, "pelvis_tilt_median_deg", value),
                      median_range(s, "hip_flexion_median_deg", value), paired(s, "hip_flexion_median_deg", value),
                      median_range(s, "knee_median_deg", value), median_range(s, "lumbar_median_deg", value),
-                     median_range(s, "settled_foot_slip", mm), median_range(s, "heels_down_share", share),
-                     cpu_seconds(rows_file, arm), f"{num(first['speed_ratio']):.2f}"])
+                     median_range(s, "settled_foot_slip", mm)]
+                    + ([paired(s, "settled_foot_slip", mm)] if slip_paired else [])
+                    + [median_range(s, "heels_down_share", share), cpu_seconds(rows_file, arm),
+                       f"{num(first['speed_ratio']):.2f}"])
     return table(header, rows)
 
 
