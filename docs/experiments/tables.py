@@ -828,6 +828,15 @@ TABLES = {
     "push_curve_sides_levels": lambda: curve_levels_side_by_side("push_curve_myofullbody_sides_10seeds", {
         "backward, no device": ("backward", "none"), "backward, device": ("backward", "fixed"),
         "left, no device": ("left", "none"), "left, device": ("left", "fixed")}),
+    "posture_held_feet_myofullbody_5s": lambda: posture_arms(
+        "posture_held_feet_myofullbody_5s_summary.csv",
+        ("posture_screen3_myofullbody_5s.csv", "posture_held_feet_myofullbody_5s.csv"),
+        {"I": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=100",
+         "C": "cone=elliptic impratio=100 feet_condim=4",
+         "M (I, subtalar held)": "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l",
+         "N (M, `cost.heading=100`)":
+             "cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 hold subtalar_angle_r subtalar_angle_l"},
+        slip_paired=True),
 }
 
 
