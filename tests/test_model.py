@@ -71,6 +71,10 @@ def test_a_profiles_contact_settings_reach_the_trial_and_rollout_models(tmp_path
     firm = {"cone": "elliptic", "impratio": 10.0, "noslip_iterations": 2, "condim": [3, 4]}
     assert contact_record(s.model) == firm
     assert contact_record(rollout_model(s.model, s.profile, 0.002, "welded", None, *s.source).model) == firm
+    from hbc.control.controllers import HBC
+    for noslip, in_rollouts in ((True, 2), (False, 0)):
+        s = prepare(None, None, {"planner": {"rollout_noslip": noslip, "threads": 1}}, None, str(path))
+        assert (s.model.opt.noslip_iterations, HBC(s).rollout_model.model.opt.noslip_iterations) == (2, in_rollouts)
     for bad, what in (({"cone": "round"}, "contact.cone"), ({"impratio": 0.5}, "contact.impratio"),
                       ({"friction": 2}, "contact takes only"),
                       ({"feet_condim": 5}, "contact.feet_condim")):

@@ -90,6 +90,8 @@ class HBC(MuscleLengthTracking):
         self.exo = ExoPolicy(model, profile, exo) if exo else None
         p = config.planner
         rm = self.rollout_model = rollout_model(model, profile, p.rollout_timestep, p.rollout_arms, exo, *setup.source)
+        if not p.rollout_noslip:
+            rm.model.opt.noslip_iterations = 0
         cost = (BalanceCost.for_model(rm.model, rm.profile, config.cost, setup.cost.standing_height,
                                       setup.cost.stance_width) if rm.reduced else setup.cost)
         rollout_exo = ExoPolicy(rm.model, rm.profile, exo) if exo and rm.reduced else self.exo

@@ -66,6 +66,10 @@ class PlannerConfig:
     # posture (hbc/control/rollout_model.py; on MyoFullBody 1.9x the simulated seconds per CPU second,
     # 19 of 20 seeds standing against 18 of 20, docs/experiments/performance-and-scale.md); "moving": the trial's model
     rollout_arms: str = "welded"
+    # the rollouts run the trial model's noslip post-pass (true) or leave it out (false): over a
+    # horizon of under a second the creep it removes is a fraction of a millimetre, and in the
+    # rollouts it costs most of the trial's CPU (docs/experiments/feet.md, "the noslip post-pass")
+    rollout_noslip: bool = True
     # seconds the horizon's last state is scored as if held, its CoM moved to its capture point
     # (CoM + v·sqrt(z/g)): a terminal term for a shorter horizon; 0, the paper's cost alone
     terminal_time: float = 0.0
