@@ -670,6 +670,23 @@ def curve_levels_side_by_side(name: str, columns: dict[str, tuple[str, str]]) ->
     return table(["impulse"] + list(columns), out + [["pairs device-only / none-only"] + pairs])
 
 
+def foot_roll(files: dict[str, str]) -> str:
+    """benchmarks/foot_roll.py's rows, a row per trial and foot: how far its support points moved
+    after the settle time, and how much of that is the sole sliding on the floor, the foot
+    tilting and turning, and the subtalar angle changing. files: the rows' label -> rows file."""
+    out = []
+    for label, name in files.items():
+        for r in read(name):
+            if r["label"] != label:
+                continue
+            seed = re.search(r"seed(\d+)", r["frames"])
+            out.append([label, seed[1] if seed else r["frames"], r["foot"], value(num(r["point_move_max_mm"])),
+                        value(num(r["sole_slide_max_mm"])), f"{value(num(r['foot_tilt_max_deg']))}°",
+                        f"{value(num(r['foot_turn_max_deg']))}°", f"{value(num(r['subtalar_change_max_deg']))}°"])
+    return table(["arm", "seed", "foot", "points moved, mm", "sole slid, mm", "tilted, largest", "turned, largest",
+                  "subtalar change, largest"], out)
+
+
 LEARNING_CURVE_STATS = "learning_curve_myofullbody_1M_ratio_80_4_stats.csv"
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
@@ -837,6 +854,14 @@ TABLES = {
          "N (M, `cost.heading=100`)":
              "cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 hold subtalar_angle_r subtalar_angle_l"},
         slip_paired=True),
+    "foot_roll_myofullbody_60s_pilots": lambda: foot_roll({
+        "M": "foot_roll_held_feet_myofullbody_60s_pilot.csv", "N": "foot_roll_held_feet_myofullbody_60s_pilot.csv",
+        "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
+    "posture_noslip_myofullbody_60s_pilot": lambda: pilot_trials({
+        "M (seed 101)": ("posture_held_feet_myofullbody_60s_pilot.csv",
+                         "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
+        "P (M, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
+                             "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l")}),
 }
 
 
