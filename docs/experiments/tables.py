@@ -856,12 +856,15 @@ TABLES = {
         slip_paired=True),
     "foot_roll_myofullbody_60s_pilots": lambda: foot_roll({
         "M": "foot_roll_held_feet_myofullbody_60s_pilot.csv", "N": "foot_roll_held_feet_myofullbody_60s_pilot.csv",
-        "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
+        "P": "foot_roll_noslip_myofullbody_60s_pilot.csv", "Q": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
     "posture_noslip_myofullbody_60s_pilot": lambda: pilot_trials({
         "M (seed 101)": ("posture_held_feet_myofullbody_60s_pilot.csv",
                          "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
         "P (M, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
-                             "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l")}),
+                             "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
+        "Q (P, not in the rollouts)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
+                                       "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
+                                       "hold subtalar_angle_r subtalar_angle_l")}),
 }
 
 
