@@ -865,6 +865,13 @@ TABLES = {
         "Q (P, not in the rollouts)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
                                        "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
                                        "hold subtalar_angle_r subtalar_angle_l")}),
+    "posture_noslip_myofullbody_5s": lambda: posture_arms(
+        "posture_noslip_myofullbody_5s_summary.csv",
+        ("posture_held_feet_myofullbody_5s.csv", "posture_noslip_myofullbody_5s.csv"),
+        {"M": "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l",
+         "Q": "noslip_iterations=10 cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
+              "hold subtalar_angle_r subtalar_angle_l"},
+        slip_paired=True),
 }
 
 
