@@ -18,6 +18,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROWS = HERE.parent / "measurements"
+sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))  # the benchmarks' own functions make some tables
 MARKER = re.compile(r"^<!-- table: (?P<name>[\w-]+) \(python docs/experiments/tables\.py\) -->\n"
                     r"(?P<body>.*?)^<!-- end table -->\n", re.M | re.S)
 SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
@@ -89,7 +90,6 @@ def arm_summaries(name: str) -> dict[str, dict[str, dict]]:
 
 
 def cpu_seconds(names: str | tuple[str, ...], arm: str) -> str:
-    sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
     from quiet_standing import arm_of
     rows = [r for name in ((names,) if isinstance(names, str) else names) for r in read(name) if arm_of(r) == arm]
     cpu = [num(r["cpu_s"]) for r in rows]
@@ -292,7 +292,6 @@ def pilot_trials(arms: dict[str, tuple[str, str]], seeds: set[str] | None = None
     """A few trials per arm side by side, a row per measure and a column per arm, each cell
     the arm's trials in seed order (those of `seeds` only, if given). arms: label -> (rows file
     of benchmarks/standing_rate.py, the arm's name as benchmarks/quiet_standing.py gives it)."""
-    sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
     from quiet_standing import arm_of
 
     def outcome(r):
@@ -352,7 +351,6 @@ def training_seeds(arm: str, against: dict[str, str], reference: str = "baseline
     agent, each policy's median standing time over its evaluation seeds, the arm against each
     other arm paired by training seed, and against passive on the same evaluation seeds; mean
     difference, 95 % t-interval, policies longer, exact sign-flip p. against: label -> rows."""
-    sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
     from training_seed_stats import paired_over_seeds, policy_medians, reference_differences
 
     def diff(r):
@@ -414,10 +412,21 @@ def drift_trials(name: str, trials: list[tuple[str, str, str]]) -> str:
                   "pelvis yaw, largest", "hip rotation off q_ref, largest", "heels off", "foot slip"], out)
 
 
-def standing_gain(paired: dict, wilcoxon_p: float) -> str:
-    """paired_outcomes' mean standing-time difference with its t interval, and the Wilcoxon p."""
-    return (f"{paired['standing_gain_mean']:+.2f} s [{paired['standing_gain_low']:+.2f}, "
-            f"{paired['standing_gain_high']:+.2f}], p = {p_value(wilcoxon_p)}").replace("-", "−")
+def paired_by_seed(old: dict[str, dict], new: dict[str, dict]) -> tuple[dict, str]:
+    """Trials of two settings paired by seed (seed -> row, as benchmarks/paired_rates.py pairs
+    them): hbc.analysis.statistics.paired_outcomes' counts and McNemar p, and the standing time's
+    mean difference (new − old) with its t interval and the Wilcoxon p, as a table cell."""
+    from scipy import stats
+
+    from hbc.analysis.statistics import paired_outcomes
+    pairs = [{"outcome_without": old[s]["outcome"], "outcome_with": new[s]["outcome"],
+              "standing_without": num(old[s]["standing_time"]), "standing_with": num(new[s]["standing_time"])}
+             for s in sorted(new.keys() & old.keys(), key=int)]
+    r = paired_outcomes(pairs)
+    diff = [q["standing_with"] - q["standing_without"] for q in pairs]
+    wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
+    return r, (f"{r['standing_gain_mean']:+.2f} s [{r['standing_gain_low']:+.2f}, "
+               f"{r['standing_gain_high']:+.2f}], p = {p_value(wp)}").replace("-", "−")
 
 
 def exo_variants(name: str, variants: dict[str, str]) -> str:
@@ -448,20 +457,12 @@ def exo_pairs(name: str, comparisons: dict[str, tuple[str, str]]) -> str:
     first variant saved and lost against the second, the exact McNemar p, and the standing
     time's mean difference with its t interval and the Wilcoxon p. comparisons: label ->
     (variant, against)."""
-    from scipy import stats
-
-    from hbc.analysis.statistics import paired_outcomes
     rows = read(name)
     out = []
     for label, (new, old) in comparisons.items():
         by_seed = {v: {r["seed"]: r for r in rows if r["variant"] == v} for v in (new, old)}
-        pairs = [{"outcome_without": by_seed[old][s]["outcome"], "outcome_with": by_seed[new][s]["outcome"],
-                  "standing_without": num(by_seed[old][s]["standing_time"]),
-                  "standing_with": num(by_seed[new][s]["standing_time"])} for s in by_seed[new] if s in by_seed[old]]
-        r = paired_outcomes(pairs)
-        diff = [q["standing_with"] - q["standing_without"] for q in pairs]
-        wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
-        out.append([label, f"{r['only_with']} / {r['only_without']}", p_value(r["mcnemar_p"]), standing_gain(r, wp)])
+        r, gain = paired_by_seed(by_seed[old], by_seed[new])
+        out.append([label, f"{r['only_with']} / {r['only_without']}", p_value(r["mcnemar_p"]), gain])
     return table(["comparison, paired by seed", "saved / lost", "McNemar p", "standing time"], out)
 
 
@@ -472,9 +473,7 @@ def paired_settings(arms: dict[str, str], seeds: range, cpu_seeds: range | None 
     the standing time's mean difference (t interval, Wilcoxon p) and the CPU seconds a trial
     (mean and range, over cpu_seeds if given). An arm that ran fewer seeds is counted
     over its own and not paired. arms: label -> rows file."""
-    from scipy import stats
-
-    from hbc.analysis.statistics import paired_outcomes, wilson
+    from hbc.analysis.statistics import wilson
     wanted = {str(s) for s in seeds}
     trials = {label: {r["seed"]: r for r in read(name) if r["seed"] in wanted} for label, name in arms.items()}
     reference = next(iter(arms))
@@ -487,14 +486,8 @@ def paired_settings(arms: dict[str, str], seeds: range, cpu_seeds: range | None 
         if label == reference or len(rows) < len(wanted):
             cells += ["", "", ""]
         else:
-            ref = trials[reference]
-            pairs = [{"outcome_without": ref[s]["outcome"], "outcome_with": rows[s]["outcome"],
-                      "standing_without": num(ref[s]["standing_time"]), "standing_with": num(rows[s]["standing_time"])}
-                     for s in sorted(rows, key=int)]
-            r = paired_outcomes(pairs)
-            diff = [q["standing_with"] - q["standing_without"] for q in pairs]
-            wp = stats.wilcoxon(diff).pvalue if any(diff) else 1.0
-            cells += [f"{r['only_without']} / {r['only_with']}", p_value(r["mcnemar_p"]), standing_gain(r, wp)]
+            r, gain = paired_by_seed(trials[reference], rows)
+            cells += [f"{r['only_without']} / {r['only_with']}", p_value(r["mcnemar_p"]), gain]
         cpu = [num(r["cpu_s"]) for s, r in rows.items() if cpu_seeds is None or int(s) in cpu_seeds]
         cells.append(f"{statistics.mean(cpu):.0f} ({min(cpu):.0f}-{max(cpu):.0f})")
         out.append(cells)
