@@ -70,7 +70,7 @@ class PlannerConfig:
     # horizon of under a second the creep it removes is a fraction of a millimetre, and in the
     # rollouts it is nearly all that the post-pass adds to a trial's CPU (MyoFullBody at 60 s: 1.35x
     # the CPU of a trial without noslip when the rollouts run it, 0.99x when they do not, the feet
-    # alike; docs/experiments/feet.md, "the noslip post-pass")
+    # alike, on a 2-seed pilot; docs/experiments/feet.md, "the noslip post-pass")
     rollout_noslip: bool = True
     # seconds the horizon's last state is scored as if held, its CoM moved to its capture point
     # (CoM + v·sqrt(z/g)): a terminal term for a shorter horizon; 0, the paper's cost alone
