@@ -135,3 +135,39 @@ def test_the_pelvis_tilt_term_is_one_minus_the_cosine_of_its_tilt_and_ignores_ya
     assert cost.terms(_state(profile, pelvis_rotation=_turned(1.2)))["pelvis_tilt"][0] == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="up direction"):
         BalanceCost(profile, CostWeights(pelvis_tilt=1.0), 1.6)
+
+
+def test_the_foot_tilt_term_averages_one_minus_the_cosine_of_each_foot_bodys_tilt(profile):
+    k = len(profile.support_body_set)
+    up = np.tile([0.0, 0.0, 1.0], (k, 1))  # each foot body's natural-posture up, here its own z
+    cost = BalanceCost(profile, CostWeights(foot_tilt=1000.0), 1.6, feet_up=up)
+    level = np.tile(np.eye(3).ravel(), (1, k, 1))
+    assert cost.terms(_state(profile, support_rotation=level))["foot_tilt"][0] == pytest.approx(0.0, abs=1e-12)
+    rolled = level.copy()
+    a = 0.1  # one foot body rolled 0.1 rad about x, the others level
+    rolled[0, 0] = [1.0, 0, 0, 0, np.cos(a), -np.sin(a), 0, np.sin(a), np.cos(a)]
+    s = _state(profile, support_rotation=rolled)
+    assert cost.terms(s)["foot_tilt"][0] == pytest.approx((1.0 - np.cos(a)) / k)
+    assert cost(s)[0] == pytest.approx(1000.0 * (1.0 - np.cos(a)) / k)
+    turned = np.tile(_turned(0.7), (1, k, 1))  # turning about the vertical is not tilting
+    assert cost.terms(_state(profile, support_rotation=turned))["foot_tilt"][0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="feet's up directions"):
+        BalanceCost(profile, CostWeights(foot_tilt=1.0), 1.6)
+
+
+def test_the_foot_tilt_term_reads_the_models_feet_level_in_the_natural_posture_and_tipped_after():
+    from hbc.control.cost import state_from_arrays
+    from hbc.model.mujoco_tools import posed
+
+    model, profile = build("myofullbody")[:2]
+    cost = BalanceCost.for_model(model, profile, CostWeights(foot_tilt=1000.0), 1.6, None)
+
+    def tilt(qpos):
+        d = posed(model, qpos, com=True)
+        s = state_from_arrays(profile, d.xpos[None], d.xmat[None], d.subtree_com[None], d.qpos[None], np.zeros((1, 2)))
+        return cost.terms(s, ("foot_tilt",))["foot_tilt"][0]
+
+    assert tilt(profile.q_ref) == pytest.approx(0.0, abs=1e-12)
+    tipped = profile.q_ref.copy()
+    tipped[model.jnt_qposadr[model.joint("subtalar_angle_r").id]] += 0.1
+    assert tilt(tipped) > 1e-4

@@ -91,14 +91,15 @@ def test_a_terminal_term_adds_its_steps_and_changes_the_scores(injured):
     assert np.all(np.isfinite(costs[0.0])) and not np.allclose(costs[0.0], costs[0.02])
 
 
-def test_the_heading_joint_velocity_stance_and_foot_travel_terms_reach_the_rollouts_welded_model(injured):
+def test_the_heading_joint_velocity_stance_foot_travel_and_foot_tilt_terms_reach_the_rollouts_welded_model(injured):
     """The same targets roll out the same motion, so each optional term can only add to the
     paper's cost; in the welded model it reads the rollout model's own pelvis and joints."""
     from hbc.core.config import apply_overrides
     from hbc.study import registry
     costs = {}
     paper = ["cost.heading=0", "cost.stance=0"]  # MyoFullBody's profile sets both
-    for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"], ["cost.stance=100"], ["cost.foot_travel=300"]):
+    for extra in ([], ["cost.heading=10"], ["cost.joint_velocity=3"], ["cost.stance=100"], ["cost.foot_travel=300"],
+                  ["cost.foot_tilt=10000"]):
         s = injured.with_values(apply_overrides(FAST, paper + extra))
         hbc = registry.make("hbc", s)
         assert hbc.rollout_model.reduced
@@ -110,5 +111,6 @@ def test_the_heading_joint_velocity_stance_and_foot_travel_terms_reach_the_rollo
         costs[tuple(extra)] = ro.costs(state, hbc.lengths_at(z)[:, rm.muscles])
     paper = costs[()]
     assert np.all(np.isfinite(paper))
-    for extra in (("cost.heading=10",), ("cost.joint_velocity=3",), ("cost.stance=100",), ("cost.foot_travel=300",)):
+    for extra in (("cost.heading=10",), ("cost.joint_velocity=3",), ("cost.stance=100",), ("cost.foot_travel=300",),
+                  ("cost.foot_tilt=10000",)):
         assert np.all(costs[extra] > paper)

@@ -6,7 +6,8 @@ start's facing|, w_qvel·|q̇| over the same joints as C_I, w_stance·|distance 
 w_travel·(mean horizontal travel of the support points since the rollout began), which only
 a rollout has (0 for a recorded frame; "the planner's temperature"), and w_tilt·(1 − the
 vertical component of the pelvis's natural-posture up axis) (docs/experiments/feet.md,
-"posture on the planted feet")."""
+"posture on the planted feet"), and w_foot_tilt·(the same of the support points' bodies,
+averaged) (docs/experiments/feet.md, "the feet's tilt in the cost")."""
 
 from __future__ import annotations
 
@@ -17,13 +18,13 @@ import numpy as np
 
 from hbc.core.config import CostWeights
 from hbc.core.errors import ConfigError
-from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local
+from hbc.model.posture import pelvis_forward, pelvis_forward_local, pelvis_up_local, up_local
 from hbc.model.profile import Profile
 from hbc.model.support import norm as _norm
 from hbc.model.support import stance_widths, support_point_positions
 
 TERMS = ("height", "rotation", "com_position", "com_velocity", "imitation", "heading", "joint_velocity", "stance",
-         "foot_travel", "pelvis_tilt")
+         "foot_travel", "pelvis_tilt", "foot_tilt")
 
 
 @dataclass
@@ -39,6 +40,7 @@ class BalanceState:
     pelvis_rotation: np.ndarray | None = None  # (n, 9) row-major, for the heading term
     qvel: np.ndarray | None = None  # (n, nv), for the joint-velocity term
     support_start: np.ndarray | None = None  # (n, m, 2) where the support points stood when the rollout began
+    support_rotation: np.ndarray | None = None  # (n, k, 9) row-major, of Profile.support_body_set
 
 
 def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_velocity, qvel=None,
@@ -48,6 +50,7 @@ def state_from_arrays(profile: Profile, xpos, xmat, subtree_com, qpos, com_veloc
         support_points=support_point_positions(profile, xpos, xmat),
         com=subtree_com[:, 0], com_velocity=com_velocity, qpos=qpos,
         pelvis_rotation=xmat[:, profile.pelvis], qvel=qvel, support_start=support_start,
+        support_rotation=xmat[:, profile.support_body_set],
     )
 
 
@@ -62,12 +65,14 @@ def at_capture_point(s: BalanceState, g: float) -> BalanceState:
 class BalanceCost:
     def __init__(self, profile: Profile, weights: CostWeights, standing_height: float,
                  pelvis_forward: np.ndarray | None = None, stance_width: float | None = None,
-                 pelvis_up: np.ndarray | None = None):
+                 pelvis_up: np.ndarray | None = None, feet_up: np.ndarray | None = None):
         """pelvis_forward: the pelvis-fixed direction that faces the profile's `forward` in the
         natural posture (hbc.model.posture.pelvis_forward_local); the heading term needs it.
         stance_width: the natural posture's (hbc.model.build.natural_stance); the stance term needs it.
         pelvis_up: the pelvis-fixed direction that points up in the natural posture
-        (hbc.model.posture.pelvis_up_local); the rotation term of a profile without a head needs it."""
+        (hbc.model.posture.pelvis_up_local); the rotation term of a profile without a head needs it.
+        feet_up: (k, 3) the same of the support points' bodies (hbc.model.posture.up_local); the
+        foot-tilt term needs it."""
         self.profile = profile
         self.weights = weights
         self.standing_height = standing_height  # head-to-feet height of the natural posture
@@ -81,6 +86,9 @@ class BalanceCost:
             raise ValueError("the pelvis's up direction is needed")  # a caller's slip
         self.pelvis_up = pelvis_up if profile.head is None else None  # the rotation term's, without a head
         self.pelvis_up_tilt = pelvis_up
+        if weights.foot_tilt and feet_up is None:
+            raise ValueError("the feet's up directions are needed")  # a caller's slip
+        self.feet_up = feet_up
         if weights.stance and stance_width is None:
             raise ConfigError(f"bad config value cost.stance={weights.stance!r}: the stance term needs the natural "
                               "stance width, and the profile's support points do not say which foot they are on "
@@ -94,7 +102,8 @@ class BalanceCost:
                   stance_width: float | None) -> "BalanceCost":
         """The cost with the pelvis's natural-posture directions read from the model."""
         return cls(profile, weights, standing_height, pelvis_forward_local(model, profile), stance_width,
-                   pelvis_up_local(model, profile) if profile.head is None or weights.pelvis_tilt else None)
+                   pelvis_up_local(model, profile) if profile.head is None or weights.pelvis_tilt else None,
+                   up_local(model, profile, profile.support_body_set) if weights.foot_tilt else None)
 
     def heading(self, s: BalanceState) -> np.ndarray:
         """|yaw| (rad) of the pelvis's forward direction from the profile's `forward`."""
@@ -127,6 +136,9 @@ class BalanceCost:
             out["stance"] = np.abs(stance_widths(self.profile, feet) - self.stance_width)
         if "pelvis_tilt" in names and self.pelvis_up_tilt is not None and s.pelvis_rotation is not None:
             out["pelvis_tilt"] = 1.0 - (np.reshape(s.pelvis_rotation, (-1, 3, 3)) @ self.pelvis_up_tilt)[:, 2]
+        if "foot_tilt" in names and self.feet_up is not None and s.support_rotation is not None:
+            up = np.einsum("nkij,kj->nki", np.reshape(s.support_rotation, (len(s.com), -1, 3, 3)), self.feet_up)
+            out["foot_tilt"] = (1.0 - up[..., 2]).mean(axis=-1)
         if "foot_travel" in names:
             out["foot_travel"] = (np.zeros(len(s.com)) if s.support_start is None
                                   else _norm(feet[..., :2] - s.support_start).mean(axis=-1))

@@ -63,7 +63,12 @@ def pelvis_forward_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
 
 def pelvis_up_local(model: mujoco.MjModel, profile: Profile) -> np.ndarray:
     """The pelvis-fixed direction that points straight up in the natural posture."""
-    return posed(model, profile.q_ref).xmat[profile.pelvis].reshape(3, 3)[2].copy()
+    return up_local(model, profile, np.array([profile.pelvis]))[0]
+
+
+def up_local(model: mujoco.MjModel, profile: Profile, bodies: np.ndarray) -> np.ndarray:
+    """(k, 3) each body's body-fixed direction that points straight up in the natural posture."""
+    return posed(model, profile.q_ref).xmat[bodies].reshape(-1, 3, 3)[:, 2, :].copy()
 
 
 def pelvis_forward(pelvis_xmat: np.ndarray, forward_local: np.ndarray) -> np.ndarray:

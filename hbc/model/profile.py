@@ -131,6 +131,11 @@ class Profile:
         return np.array([p.body for p in self.support_points])
 
     @functools.cached_property
+    def support_body_set(self) -> np.ndarray:
+        """The distinct bodies the support points are on (heel, toes), in id order."""
+        return np.unique(self.support_bodies)
+
+    @functools.cached_property
     def support_local(self) -> np.ndarray:
         """(m, 3) each support point in its body's frame."""
         return np.stack([p.pos for p in self.support_points])
