@@ -858,6 +858,15 @@ TABLES = {
         "Q (P, not in the rollouts)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
                                        "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
                                        "hold subtalar_angle_r subtalar_angle_l")}),
+    "posture_foot_tilt_myofullbody_60s_pilot": lambda: pilot_trials({
+        "P": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
+              "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
+        "Q": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
+              "cost.imitation=100 planner.rollout_noslip=false hold subtalar_angle_r subtalar_angle_l"),
+        "R (Q, foot tilt 10000)": ("posture_foot_tilt_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
+                                   "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
+                                   "cost.foot_tilt=10000 hold subtalar_angle_r subtalar_angle_l")},
+        seeds={"101", "102"}),
     "posture_noslip_myofullbody_5s": lambda: posture_arms(
         "posture_noslip_myofullbody_5s_summary.csv",
         ("posture_held_feet_myofullbody_5s.csv", "posture_noslip_myofullbody_5s.csv"),
