@@ -867,6 +867,16 @@ TABLES = {
                                    "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
                                    "cost.foot_tilt=10000 hold subtalar_angle_r subtalar_angle_l")},
         seeds={"101", "102"}),
+    "noslip_crouched_myofullbody_60s": lambda: pilot_trials({
+        "C": ("posture_contact_c_myofullbody_60s.csv", "cone=elliptic impratio=100 feet_condim=4"),
+        "Cn (C, noslip 10 in the trial)": ("noslip_crouched_myofullbody_60s.csv",
+                                           "noslip_iterations=10 planner.rollout_noslip=false"),
+        "P (held feet, posture terms, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
+                                                    "cost.pelvis_tilt=1000 cost.imitation=100 "
+                                                    "hold subtalar_angle_r subtalar_angle_l")},
+        seeds={"101", "102", "103", "104"}),
+    "foot_roll_noslip_crouched_myofullbody_60s": lambda: foot_roll({
+        "Cn": "foot_roll_noslip_crouched_myofullbody_60s.csv", "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
     "posture_noslip_myofullbody_5s": lambda: posture_arms(
         "posture_noslip_myofullbody_5s_summary.csv",
         ("posture_held_feet_myofullbody_5s.csv", "posture_noslip_myofullbody_5s.csv"),
