@@ -97,9 +97,9 @@ class CostWeights:
     # axis, its tilt from the natural posture's (C_R scores the head above the pelvis, which a
     # pelvis tipped forward under a lumbar bent back still satisfies)
     pelvis_tilt: float = 0.0
-    # not in the paper (0: off): the mean over the support points' bodies (heel, toes) of 1 − the
-    # vertical component of each one's natural-posture up axis: a foot rolled onto its edge or
-    # tipped moves its planted points though its sole does not slide
+    # not in the paper (0: off): the mean over the bodies that carry the support points of 1 −
+    # the vertical component of each one's natural-posture up axis: a foot rolled onto its edge
+    # or tipped moves its planted points though its sole does not slide
     foot_tilt: float = 0.0
 
 
