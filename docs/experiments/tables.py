@@ -118,16 +118,19 @@ def contact_arms(summary_file: str, rows_file: str | None, arms: dict[str, str])
 
 
 def posture_arms(summary_file: str, rows_file: str | tuple[str, ...], arms: dict[str, str],
-                 slip_paired: bool = False) -> str:
+                 slip_paired: bool = False, more: bool = False) -> str:
     """Posture arms on one contact: per arm its standing, the pelvis tilt paired against the
-    first arm, the joints' medians, the slip (paired too, with slip_paired) and the speed."""
+    first arm, the joints' medians, the slip (paired too, with slip_paired), with `more` the
+    hip rotation and the heel distance, and the speed."""
     summaries = arm_summaries(summary_file)
     mm = lambda x: value(x, 1000.0)  # noqa: E731
     reference = next(iter(arms))
+    extra = [("hip rotation, ° (median)", "hip_rotation_median_deg", value),
+             ("heel distance off its start, mm", "heel_distance_change", mm)] if more else []
     header = ["arm", "stood", "quiet", "pelvis tilt, ° (median)", f"paired vs {reference}",
               "hip flexion, ° (median)", f"paired vs {reference}", "knee, ° (median)", "lumbar, ° (median)",
               "settled slip, mm"] + ([f"paired vs {reference}"] if slip_paired else []) + [
-              "heels down, share", "CPU s a trial", f"speed vs {reference}"]
+              label for label, _, _ in extra] + ["heels down, share", "CPU s a trial", f"speed vs {reference}"]
     rows = []
     for label, arm in arms.items():
         s = summaries[arm]
@@ -138,6 +141,7 @@ def posture_arms(summary_file: str, rows_file: str | tuple[str, ...], arms: dict
                      median_range(s, "knee_median_deg", value), median_range(s, "lumbar_median_deg", value),
                      median_range(s, "settled_foot_slip", mm)]
                     + ([paired(s, "settled_foot_slip", mm)] if slip_paired else [])
+                    + [median_range(s, column, fmt) for _, column, fmt in extra]
                     + [median_range(s, "heels_down_share", share), cpu_seconds(rows_file, arm),
                        f"{num(first['speed_ratio']):.2f}"])
     return table(header, rows)
@@ -877,6 +881,15 @@ TABLES = {
         seeds={"101", "102", "103", "104"}),
     "foot_roll_noslip_crouched_myofullbody_60s": lambda: foot_roll({
         "Cn": "foot_roll_noslip_crouched_myofullbody_60s.csv", "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
+    "posture_contact_c_myofullbody_60s": lambda: pilot_trials({
+        "C": ("posture_contact_c_myofullbody_60s.csv", "cone=elliptic impratio=100 feet_condim=4")}),
+    "posture_ms-human-700_5s": lambda: posture_arms(
+        "posture_ms-human-700_5s_summary.csv",
+        ("contact_quiet_standing_ms-human-700_5s.csv", "posture_ms-human-700_5s.csv"),
+        {"C": "cone=elliptic impratio=100 feet_condim=4",
+         "Qm": "noslip_iterations=10 cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
+               "hold subtalar_angle_r subtalar_angle_l"},
+        slip_paired=True, more=True),
     "posture_noslip_myofullbody_5s": lambda: posture_arms(
         "posture_noslip_myofullbody_5s_summary.csv",
         ("posture_held_feet_myofullbody_5s.csv", "posture_noslip_myofullbody_5s.csv"),
