@@ -691,6 +691,16 @@ MS_BEFORE_60S = "ms-human-700 defaults (24 particles, λ 0.1), 60 s"
 MS_TERMS_60S = "ms-human-700, heading 30, stance 100 (MyoFullBody's terms), otherwise the defaults then"
 
 
+# the arms of the feet and posture entries (docs/experiments/feet.md), as quiet_standing.arm_of names them
+HELD = "hold subtalar_angle_r subtalar_angle_l"
+ARM_C = "cone=elliptic impratio=100 feet_condim=4"
+ARM_I = f"{ARM_C} cost.pelvis_tilt=1000 cost.imitation=100"
+ARM_M = f"cost.pelvis_tilt=1000 cost.imitation=100 {HELD}"
+ARM_N = f"cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 {HELD}"
+ARM_P = f"noslip_iterations=10 {ARM_M}"
+ARM_Q = f"noslip_iterations=10 cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false {HELD}"
+ARM_R = f"{ARM_Q.removesuffix(HELD)}cost.foot_tilt=10000 {HELD}"
+
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
         "A": "defaults", "B": "cone=elliptic impratio=100", "C": "cone=elliptic impratio=100 feet_condim=4",
@@ -830,13 +840,9 @@ TABLES = {
         "learning_curve_myofullbody_1M_ratio_80_4.csv", {"sac": "100080", "dynsyn": "100000"},
         ("1 a decision at 100,000", "learning_curve_myofullbody_1M.csv", {"sac": "100099", "dynsyn": "100045"})),
     "posture_held_feet_myofullbody_60s_pilot": lambda: pilot_trials({
-        "I": ("posture_imitation_myofullbody_60s_pilot.csv",
-              "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=100"),
-        "M (I, subtalar held)": ("posture_held_feet_myofullbody_60s_pilot.csv",
-                                 "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
-        "N (M, `cost.heading=100`)": (
-            "posture_held_feet_myofullbody_60s_pilot.csv",
-            "cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 hold subtalar_angle_r subtalar_angle_l")},
+        "I": ("posture_imitation_myofullbody_60s_pilot.csv", ARM_I),
+        "M (I, subtalar held)": ("posture_held_feet_myofullbody_60s_pilot.csv", ARM_M),
+        "N (M, `cost.heading=100`)": ("posture_held_feet_myofullbody_60s_pilot.csv", ARM_N)},
         seeds={"101"}),
     "push_curve_forward_glutei": lambda: glutei("push_curve_myofullbody_forward_20seeds_glutei.csv"),
     "push_curve_sides_levels": lambda: curve_levels_side_by_side("push_curve_myofullbody_sides_10seeds", {
@@ -845,57 +851,39 @@ TABLES = {
     "posture_held_feet_myofullbody_5s": lambda: posture_arms(
         "posture_held_feet_myofullbody_5s_summary.csv",
         ("posture_screen3_myofullbody_5s.csv", "posture_held_feet_myofullbody_5s.csv"),
-        {"I": "cone=elliptic impratio=100 feet_condim=4 cost.pelvis_tilt=1000 cost.imitation=100",
-         "C": "cone=elliptic impratio=100 feet_condim=4",
-         "M (I, subtalar held)": "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l",
-         "N (M, `cost.heading=100`)":
-             "cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 hold subtalar_angle_r subtalar_angle_l"},
+        {"I": ARM_I, "C": ARM_C, "M (I, subtalar held)": ARM_M, "N (M, `cost.heading=100`)": ARM_N},
         slip_paired=True),
     "foot_roll_myofullbody_60s_pilots": lambda: foot_roll({
         "M": "foot_roll_held_feet_myofullbody_60s_pilot.csv", "N": "foot_roll_held_feet_myofullbody_60s_pilot.csv",
         "P": "foot_roll_noslip_myofullbody_60s_pilot.csv", "Q": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
     "posture_noslip_myofullbody_60s_pilot": lambda: pilot_trials({
-        "M (seed 101)": ("posture_held_feet_myofullbody_60s_pilot.csv",
-                         "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
-        "P (M, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
-                             "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
-        "Q (P, not in the rollouts)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
-                                       "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
-                                       "hold subtalar_angle_r subtalar_angle_l")}),
+        "M (seed 101)": ("posture_held_feet_myofullbody_60s_pilot.csv", ARM_M),
+        "P (M, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", ARM_P),
+        "Q (P, not in the rollouts)": ("posture_noslip_myofullbody_60s_pilot.csv", ARM_Q)}),
     "posture_foot_tilt_myofullbody_60s_pilot": lambda: pilot_trials({
-        "P": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
-              "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"),
-        "Q": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 cost.pelvis_tilt=1000 "
-              "cost.imitation=100 planner.rollout_noslip=false hold subtalar_angle_r subtalar_angle_l"),
-        "R (Q, foot tilt 10000)": ("posture_foot_tilt_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
-                                   "cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
-                                   "cost.foot_tilt=10000 hold subtalar_angle_r subtalar_angle_l")},
+        "P": ("posture_noslip_myofullbody_60s_pilot.csv", ARM_P),
+        "Q": ("posture_noslip_myofullbody_60s_pilot.csv", ARM_Q),
+        "R (Q, foot tilt 10000)": ("posture_foot_tilt_myofullbody_60s_pilot.csv", ARM_R)},
         seeds={"101", "102"}),
     "noslip_crouched_myofullbody_60s": lambda: pilot_trials({
-        "C": ("posture_contact_c_myofullbody_60s.csv", "cone=elliptic impratio=100 feet_condim=4"),
+        "C": ("posture_contact_c_myofullbody_60s.csv", ARM_C),
         "Cn (C, noslip 10 in the trial)": ("noslip_crouched_myofullbody_60s.csv",
                                            "noslip_iterations=10 planner.rollout_noslip=false"),
-        "P (held feet, posture terms, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", "noslip_iterations=10 "
-                                                    "cost.pelvis_tilt=1000 cost.imitation=100 "
-                                                    "hold subtalar_angle_r subtalar_angle_l")},
+        "P (held feet, posture terms, noslip 10)": ("posture_noslip_myofullbody_60s_pilot.csv", ARM_P)},
         seeds={"101", "102", "103", "104"}),
     "foot_roll_noslip_crouched_myofullbody_60s": lambda: foot_roll({
         "Cn": "foot_roll_noslip_crouched_myofullbody_60s.csv", "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
     "posture_contact_c_myofullbody_60s": lambda: pilot_trials({
-        "C": ("posture_contact_c_myofullbody_60s.csv", "cone=elliptic impratio=100 feet_condim=4")}),
+        "C": ("posture_contact_c_myofullbody_60s.csv", ARM_C)}),
     "posture_ms-human-700_5s": lambda: posture_arms(
         "posture_ms-human-700_5s_summary.csv",
         ("contact_quiet_standing_ms-human-700_5s.csv", "posture_ms-human-700_5s.csv"),
-        {"C": "cone=elliptic impratio=100 feet_condim=4",
-         "Qm": "noslip_iterations=10 cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
-               "hold subtalar_angle_r subtalar_angle_l"},
+        {"C": ARM_C, "Qm": ARM_Q},
         slip_paired=True, more=True),
     "posture_noslip_myofullbody_5s": lambda: posture_arms(
         "posture_noslip_myofullbody_5s_summary.csv",
         ("posture_held_feet_myofullbody_5s.csv", "posture_noslip_myofullbody_5s.csv"),
-        {"M": "cost.pelvis_tilt=1000 cost.imitation=100 hold subtalar_angle_r subtalar_angle_l",
-         "Q": "noslip_iterations=10 cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false "
-              "hold subtalar_angle_r subtalar_angle_l"},
+        {"M": ARM_M, "Q": ARM_Q},
         slip_paired=True),
 }
 
