@@ -18,7 +18,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from rows import write_rows
+from rows import seed_list, write_rows
 
 
 def train_and_evaluate(agent, model, model_path, sac_spec, dynsyn_spec, seeds, duration, out_dir, snapshot_every):
@@ -70,6 +70,8 @@ def main():
     ap.add_argument("--train-freq", type=int, help="baselines.sac.train_freq: decisions between updates")
     ap.add_argument("--gradient-steps", type=int, help="baselines.sac.gradient_steps: steps an update")
     ap.add_argument("--seed", type=int, help="baselines.sac.seed: the training seed")
+    ap.add_argument("--train-seeds", help="several training seeds, e.g. 0-7: a policy of each agent for each, "
+                    "trained in its own folder beside --out, all their rows in --out (instead of --seed)")
     ap.add_argument("--learning-rate", type=float, help="baselines.sac.learning_rate")
     ap.add_argument("--learning-rate-schedule", help="baselines.sac.learning_rate_schedule: constant or linear")
     ap.add_argument("--net-arch", type=int, nargs="+", help="baselines.sac.net_arch: hidden layer widths")
@@ -87,6 +89,12 @@ def main():
     a = ap.parse_args()
     if a.snapshot_every < 1:
         ap.error(f"--snapshot-every {a.snapshot_every}: expected a positive number of decisions")
+    if a.train_seeds is not None and a.seed is not None:
+        ap.error("--train-seeds takes no --seed")
+    try:
+        train_seeds = seed_list(a.train_seeds) if a.train_seeds is not None else [a.seed]
+    except ValueError as e:
+        ap.error(f"--train-seeds {a.train_seeds}: expected seeds such as 0-7 or 0,3,5 ({e})")
     from hbc.study.design import trial_seed
 
     seeds = [trial_seed(a.base_seed, "baseline", i) for i in range(a.trials)]
@@ -104,10 +112,16 @@ def main():
     except ConfigError as e:
         ap.error(str(e))
     out_dir = Path(a.out).with_suffix("")
-    out_dir.mkdir(parents=True, exist_ok=True)
+    runs = []  # (agent, the training's sac settings, its folder), agent by agent
+    for agent in a.agents:
+        for k in train_seeds:
+            spec = sac if k is None else sac | {"seed": k}
+            runs.append((agent, spec, out_dir if a.train_seeds is None else out_dir / f"train_seed{k}"))
+    for _, _, folder in runs:
+        folder.mkdir(parents=True, exist_ok=True)
     with ProcessPoolExecutor(a.jobs) as pool:
-        futures = [pool.submit(train_and_evaluate, agent, a.model, a.model_path, sac, json.loads(a.dynsyn), seeds,
-                               a.duration, out_dir, a.snapshot_every) for agent in a.agents]
+        futures = [pool.submit(train_and_evaluate, agent, a.model, a.model_path, spec, json.loads(a.dynsyn), seeds,
+                               a.duration, folder, a.snapshot_every) for agent, spec, folder in runs]
         rows = [r for f in futures for r in f.result()]
     write_rows(a.out, rows)
     for r in rows:

@@ -141,7 +141,8 @@ def test_arms_are_compared_policy_by_policy_over_training_seeds():
                                                 ("--episode-end", "never", "episode_end"),
                                                 ("--train-freq", "0", "train_freq"),
                                                 ("--net-arch", "0", "net_arch"),
-                                                ("--learning-rate-schedule", "cosine", "learning_rate_schedule")])
+                                                ("--learning-rate-schedule", "cosine", "learning_rate_schedule"),
+                                                ("--train-seeds", "0-b", "--train-seeds 0-b")])
 def test_learned_baselines_refuses_bad_settings_before_training(tmp_path, flag, value, named):
     import subprocess
 
@@ -196,6 +197,23 @@ def test_a_benchmark_holds_the_joints_it_is_told_to_hold(tmp_path):
         variant_profile("myofullbody", None, (), tmp_path, ("mtp_angle_r",))
 
 
+def test_a_benchmark_plans_a_joint_at_the_spread_it_is_given(tmp_path):
+    import yaml
+
+    from hbc.core.errors import HbcError
+    from hbc.model.profile import load_profile_file
+
+    planned = load_profile_file("myofullbody")["planned_joints"]
+    changed = yaml.safe_load(open(variant_profile("myofullbody", None, (), tmp_path, (),
+                                                  ("subtalar_angle_r=0.01",))))["planned_joints"]
+    assert changed == {**planned, "subtalar_angle_r": 0.01}  # the others, and their order, as shipped
+    for hold, bad, what in (((), "subtalar_angle_r=0", "positive"), ((), "subtalar_angle_r=nan", "positive"),
+                            ((), "mtp_angle_r=0.01", "not one of the planned joints"),
+                            (("subtalar_angle_r",), "subtalar_angle_r=0.01", "it is held")):
+        with pytest.raises(HbcError, match=what):
+            variant_profile("myofullbody", None, (), tmp_path, hold, (bad,))
+
+
 def test_an_arm_is_named_by_its_contact_settings_and_held_joints():
     from quiet_standing import arm_of
 
@@ -203,6 +221,8 @@ def test_an_arm_is_named_by_its_contact_settings_and_held_joints():
     assert arm_of({"contact": "impratio=10", "settings": "cost.imitation=100"}) == "impratio=10 cost.imitation=100"
     held = {"contact": "", "settings": "cost.imitation=100", "held": "subtalar_angle_r subtalar_angle_l"}
     assert arm_of(held) == "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"  # not pooled with I
+    assert arm_of({**held, "held": "", "spread": "subtalar_angle_r=0.01"}) == \
+        "cost.imitation=100 spread subtalar_angle_r=0.01"
 
 
 def test_a_resumed_standing_rate_run_leaves_out_only_the_seeds_it_has_at_its_settings():
@@ -218,3 +238,6 @@ def test_a_resumed_standing_rate_run_leaves_out_only_the_seeds_it_has_at_its_set
     assert done_seeds(rows, "myofullbody", 60, "cost.heading=100", "", "") == {102}
     assert done_seeds(rows, "myofullbody", 60, "", "", "subtalar_angle_r") == {103}
     assert done_seeds(rows, "ms-human-700", 60, "", "", "") == set()
+    rows.append({**row(106), "spread": "subtalar_angle_r=0.01"})
+    assert done_seeds(rows, "myofullbody", 60, "", "", "", "subtalar_angle_r=0.01") == {106}
+    assert 106 not in done_seeds(rows, "myofullbody", 60, "", "", "")
