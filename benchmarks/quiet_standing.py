@@ -25,10 +25,11 @@ MEASURES = ("foot_slip",) + COLUMNS
 
 
 def arm_of(row: dict) -> str:
-    """The rows' contact, settings and held joints (`standing_rate.py --hold`), as one name."""
-    held = row.get("held", "")
-    return " ".join(x for x in (row.get("contact", ""), row.get("settings", ""), held and f"hold {held}") if x) \
-        or "defaults"
+    """The rows' contact, settings, held joints (`standing_rate.py --hold`) and planned joints'
+    spreads (`--spread`), as one name."""
+    held, spread = row.get("held", ""), row.get("spread", "")
+    return " ".join(x for x in (row.get("contact", ""), row.get("settings", ""), held and f"hold {held}",
+                                spread and f"spread {spread}") if x) or "defaults"
 
 
 def number(text: str) -> float:

@@ -17,13 +17,17 @@ def seed_list(text: str) -> list[int]:
 
 
 def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ...], folder,
-                    hold: tuple[str, ...] = ()) -> str | None:
+                    hold: tuple[str, ...] = (), spread: tuple[str, ...] = ()) -> str | None:
     """The profile a trial runs: profile_path (None: the model's shipped one) with its contact
     settings changed by KEY=VALUE items, or without them for ("none",) (the contact as the
-    model file loads), and the joints in `hold` taken out of its planned joints (the low-level
-    controller then holds them at the natural posture), written into folder; profile_path
-    itself when there is no change. Checked before any compute: bad contact items and a held
-    joint the profile does not plan are refused."""
+    model file loads), the joints in `hold` taken out of its planned joints (the low-level
+    controller then holds them at the natural posture), and planned joints' sampling spreads
+    set by JOINT=RAD items in `spread`, written into folder; profile_path itself when there is
+    no change. Checked before any compute: bad contact items, a held joint the profile does not
+    plan, and a spread for a joint it does not plan (or holds) or that is not a positive finite
+    number are refused."""
+    import math
+
     import yaml
 
     from hbc.core.errors import HbcError
@@ -37,16 +41,28 @@ def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ..
     if unknown:
         raise HbcError(f"--hold {unknown[0]}: not one of the profile's planned joints "
                        f"({', '.join(raw.get('planned_joints') or {})})")
-    if not contact and not hold:
+    spreads = {}
+    for item in spread:
+        joint, _, value = item.partition("=")
+        if joint not in (raw.get("planned_joints") or {}) or joint in hold:
+            raise HbcError(f"--spread {item}: {joint!r} is not one of the planned joints"
+                           + (" (it is held)" if joint in hold else ""))
+        try:
+            spreads[joint] = float(value)
+        except ValueError:
+            spreads[joint] = math.nan
+        if not (math.isfinite(spreads[joint]) and spreads[joint] > 0):
+            raise HbcError(f"--spread {item}: the spread must be a positive number of radians")
+    if not contact and not hold and not spreads:
         return profile_path
     path = profile_path or model
     if "none" in contact:
         path = contact_variant(path, None, folder)
     elif contact:
         path = contact_variant(path, contact_changes(list(contact), raw), folder)
-    if hold:
+    if hold or spreads:
         raw = load_profile_file(path)
-        raw["planned_joints"] = {j: s for j, s in raw["planned_joints"].items() if j not in hold}
+        raw["planned_joints"] = {j: spreads.get(j, s) for j, s in raw["planned_joints"].items() if j not in hold}
         path = Path(folder) / f"{raw['name']}.yaml"
         path.write_text(yaml.safe_dump(raw, sort_keys=False))
     return str(path)

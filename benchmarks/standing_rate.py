@@ -18,7 +18,7 @@ from rows import append_rows, read_rows, seed_list, variant_profile
 
 
 def one(model, model_path, seed, duration, overrides, condition, profile_path=None, frames_dir=None, contact=(),
-        hold=()):
+        hold=(), spread=()):
     import json
     import time
 
@@ -30,7 +30,7 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
     from hbc.trial.standing import COLUMNS
 
     with tempfile.TemporaryDirectory(prefix="hbc-contact-") as folder:  # read again when the controller is built
-        profile_path = variant_profile(model, profile_path, contact, folder, hold)
+        profile_path = variant_profile(model, profile_path, contact, folder, hold, spread)
         setup = prepare(model, Condition.from_spec("condition", json.loads(condition)) if condition else None,
                         apply_overrides({"planner": {"threads": 1}}, overrides), model_path, profile_path)
         cpu = time.process_time()
@@ -45,14 +45,16 @@ def one(model, model_path, seed, duration, overrides, condition, profile_path=No
                                "stance_spread_change", *COLUMNS, "wall_time", "plans", "sim_steps", "config_hash")}
     return {**out, "cpu_s": cpu, "sim_s_per_cpu_s": row["sim_steps"] * setup.model.opt.timestep / cpu,
             "settings": " ".join(overrides), "contact": " ".join(contact), "held": " ".join(hold),
-            "profile": "" if contact or hold else profile_path or "", "machine": machine()["cpu"]}
+            "spread": " ".join(spread), "profile": "" if contact or hold or spread else profile_path or "",
+            "machine": machine()["cpu"]}
 
 
-def done_seeds(rows: list[dict], model: str, duration: float, settings: str, contact: str, held: str) -> set[int]:
+def done_seeds(rows: list[dict], model: str, duration: float, settings: str, contact: str, held: str,
+               spread: str = "") -> set[int]:
     """The seeds of rows run at these settings (standing_rate.py's rows)."""
     return {int(r["seed"]) for r in rows
-            if (r["model"], float(r["duration"]), r["settings"], r["contact"], r.get("held", ""))
-            == (model, duration, settings, contact, held)}
+            if (r["model"], float(r["duration"]), r["settings"], r["contact"], r.get("held", ""), r.get("spread", ""))
+            == (model, duration, settings, contact, held, spread)}
 
 
 def main():
@@ -74,6 +76,8 @@ def main():
     ap.add_argument("--hold", action="append", default=[], metavar="JOINT",
                     help="a planned joint the planner leaves out: the low-level controller holds it at the "
                     "natural posture (e.g. subtalar_angle_r)")
+    ap.add_argument("--spread", action="append", default=[], metavar="JOINT=RAD",
+                    help="a planned joint's sampling spread changed (e.g. subtalar_angle_r=0.01)")
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR",
                     help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
@@ -86,7 +90,7 @@ def main():
 
     with tempfile.TemporaryDirectory() as folder:  # bad contact settings or held joints say so before any trial runs
         try:
-            variant_profile(a.model, a.profile, tuple(a.contact), folder, tuple(a.hold))
+            variant_profile(a.model, a.profile, tuple(a.contact), folder, tuple(a.hold), tuple(a.spread))
         except HbcError as e:
             ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
@@ -94,14 +98,15 @@ def main():
         os.makedirs(a.frames, exist_ok=True)
     seeds = seed_list(a.seeds) if a.seeds else list(range(a.first_seed, a.first_seed + a.trials))
     if a.resume and os.path.exists(a.out):
-        done = done_seeds(read_rows(a.out), a.model, a.duration, " ".join(a.set), " ".join(a.contact), " ".join(a.hold))
+        done = done_seeds(read_rows(a.out), a.model, a.duration, " ".join(a.set), " ".join(a.contact), " ".join(a.hold),
+                          " ".join(a.spread))
         print(f"{len(done & set(seeds))} of {len(seeds)} seeds already in {a.out}")
         seeds = [s for s in seeds if s not in done]
     if not seeds:
         return 0
     with ProcessPoolExecutor(a.jobs) as ex:
         futs = [ex.submit(one, a.model, a.model_path, s, a.duration, a.set, a.condition, a.profile, a.frames,
-                          tuple(a.contact), tuple(a.hold)) for s in seeds]
+                          tuple(a.contact), tuple(a.hold), tuple(a.spread)) for s in seeds]
         rows = append_rows(futs, a.out, lambda row: f"seed {row['seed']}: {row['outcome']} standing "
                            f"{row['standing_time']:.2f} s ({row['plans']} plans, {row['cpu_s']:.0f} CPU s)")
     stood = sum(r["outcome"] in ("quiet", "stood") for r in rows)
