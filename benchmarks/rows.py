@@ -21,11 +21,12 @@ def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ..
     """The profile a trial runs: profile_path (None: the model's shipped one) with its contact
     settings changed by KEY=VALUE items, or without them for ("none",) (the contact as the
     model file loads), the joints in `hold` taken out of its planned joints (the low-level
-    controller then holds them at the natural posture), and planned joints' sampling spreads
-    set by JOINT=RAD items in `spread`, written into folder; profile_path itself when there is
-    no change. Checked before any compute: bad contact items, a held joint the profile does not
-    plan, and a spread for a joint it does not plan (or holds) or that is not a positive finite
-    number are refused."""
+    controller then holds them at the natural posture), and sampling spreads set by JOINT=RAD
+    items in `spread` (a planned joint's changed; a joint the profile does not plan added to
+    its planned joints, after them), written into folder; profile_path itself when there is no
+    change. Checked before any compute: bad contact items, a held joint the profile does not
+    plan, and a spread for a held joint or that is not a positive finite number are refused;
+    whether an added joint is in the model is checked where the model is built."""
     import math
 
     import yaml
@@ -44,9 +45,8 @@ def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ..
     spreads = {}
     for item in spread:
         joint, _, value = item.partition("=")
-        if joint not in (raw.get("planned_joints") or {}) or joint in hold:
-            raise HbcError(f"--spread {item}: {joint!r} is not one of the planned joints"
-                           + (" (it is held)" if joint in hold else ""))
+        if joint in hold:
+            raise HbcError(f"--spread {item}: {joint!r} is held (--hold), not planned")
         try:
             spreads[joint] = float(value)
         except ValueError:
@@ -62,7 +62,8 @@ def variant_profile(model: str, profile_path: str | None, contact: tuple[str, ..
         path = contact_variant(path, contact_changes(list(contact), raw), folder)
     if hold or spreads:
         raw = load_profile_file(path)
-        raw["planned_joints"] = {j: spreads.get(j, s) for j, s in raw["planned_joints"].items() if j not in hold}
+        raw["planned_joints"] = {**{j: spreads.get(j, s) for j, s in raw["planned_joints"].items() if j not in hold},
+                                 **{j: s for j, s in spreads.items() if j not in raw["planned_joints"]}}
         path = Path(folder) / f"{raw['name']}.yaml"
         path.write_text(yaml.safe_dump(raw, sort_keys=False))
     return str(path)

@@ -77,7 +77,8 @@ def main():
                     help="a planned joint the planner leaves out: the low-level controller holds it at the "
                     "natural posture (e.g. subtalar_angle_r)")
     ap.add_argument("--spread", action="append", default=[], metavar="JOINT=RAD",
-                    help="a planned joint's sampling spread changed (e.g. subtalar_angle_r=0.01)")
+                    help="a planned joint's sampling spread changed (e.g. subtalar_angle_r=0.01), or a joint the "
+                    "profile does not plan added to its planned joints (e.g. hip_rotation_r=0.04)")
     ap.add_argument("--out", default="results/standing_rate.csv")
     ap.add_argument("--frames", metavar="DIR",
                     help="also write each trial's frames to DIR/<model>-<profile>-seed<N>.parquet")
@@ -88,9 +89,12 @@ def main():
         ap.error("--resume takes neither --condition nor --profile: the rows do not record them whole")
     from hbc.core.errors import HbcError
 
-    with tempfile.TemporaryDirectory() as folder:  # bad contact settings or held joints say so before any trial runs
+    with tempfile.TemporaryDirectory() as folder:  # bad contact settings, held joints or spreads say so before any trial runs
         try:
-            variant_profile(a.model, a.profile, tuple(a.contact), folder, tuple(a.hold), tuple(a.spread))
+            path = variant_profile(a.model, a.profile, tuple(a.contact), folder, tuple(a.hold), tuple(a.spread))
+            if a.spread:  # a joint added to the planned joints must be one of the model's
+                from hbc.model.build import build
+                build(a.model, a.model_path, profile_path=path)
         except HbcError as e:
             ap.error(str(e))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)

@@ -207,9 +207,11 @@ def test_a_benchmark_plans_a_joint_at_the_spread_it_is_given(tmp_path):
     changed = yaml.safe_load(open(variant_profile("myofullbody", None, (), tmp_path, (),
                                                   ("subtalar_angle_r=0.01",))))["planned_joints"]
     assert changed == {**planned, "subtalar_angle_r": 0.01}  # the others, and their order, as shipped
+    added = yaml.safe_load(open(variant_profile("myofullbody", None, (), tmp_path, (),
+                                                ("hip_rotation_r=0.04",))))["planned_joints"]
+    assert added == {**planned, "hip_rotation_r": 0.04} and list(added)[-1] == "hip_rotation_r"
     for hold, bad, what in (((), "subtalar_angle_r=0", "positive"), ((), "subtalar_angle_r=nan", "positive"),
-                            ((), "mtp_angle_r=0.01", "not one of the planned joints"),
-                            (("subtalar_angle_r",), "subtalar_angle_r=0.01", "it is held")):
+                            (("subtalar_angle_r",), "subtalar_angle_r=0.01", "is held")):
         with pytest.raises(HbcError, match=what):
             variant_profile("myofullbody", None, (), tmp_path, hold, (bad,))
 
@@ -223,6 +225,17 @@ def test_an_arm_is_named_by_its_contact_settings_and_held_joints():
     assert arm_of(held) == "cost.imitation=100 hold subtalar_angle_r subtalar_angle_l"  # not pooled with I
     assert arm_of({**held, "held": "", "spread": "subtalar_angle_r=0.01"}) == \
         "cost.imitation=100 spread subtalar_angle_r=0.01"
+
+
+def test_standing_rate_refuses_a_spread_for_a_joint_the_model_lacks_before_any_trial(tmp_path):
+    import subprocess
+
+    out = tmp_path / "run" / "rates.csv"
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "standing_rate.py"
+    done = subprocess.run([sys.executable, str(script), "--spread", "no_such_joint=0.01", "--out", str(out)],
+                          capture_output=True, text=True, cwd=script.parent)
+    assert done.returncode == 2 and "no_such_joint" in done.stderr.strip().splitlines()[-1]
+    assert not out.parent.exists()
 
 
 def test_a_resumed_standing_rate_run_leaves_out_only_the_seeds_it_has_at_its_settings():
