@@ -684,6 +684,56 @@ def foot_roll(files: dict[str, str]) -> str:
                   "subtalar change, largest"], out)
 
 
+def sideways_arms(rows_file: str, sideways_file: str, roll_file: str, arms: dict[str, str]) -> str:
+    """Arms run with frames: per arm (label -> quiet_standing.arm_of name; the frames' readings
+    carry the label) its standing, the CoM's largest sideways offset over the feet
+    (benchmarks/sideways_balance.py) paired by seed against the first arm (median difference,
+    bootstrap interval, Wilcoxon p, as benchmarks/quiet_standing.py pairs), the load share of
+    the more loaded foot, the settled slip paired the same way, and the feet's largest tilt
+    (benchmarks/foot_roll.py, the more tilted foot)."""
+    import numpy as np
+    from quiet_standing import arm_of
+    from quiet_standing import paired as paired_seeds
+
+    def by_seed(rows):
+        return {int(re.search(r"seed(\d+)", r["frames"])[1]): r for r in rows}
+
+    trials = {label: {int(r["seed"]): r for r in read(rows_file) if arm_of(r) == arm} for label, arm in arms.items()}
+    side = {label: by_seed(r for r in read(sideways_file) if r["label"] == label) for label in arms}
+    tilt = {}
+    for r in read(roll_file):
+        seed = int(re.search(r"seed(\d+)", r["frames"])[1])
+        key = (r["label"], seed)
+        tilt[key] = max(tilt.get(key, -math.inf), num(r["foot_tilt_max_deg"]))
+    reference = next(iter(arms))
+    mm = lambda x: value(x, 1000.0)  # noqa: E731
+
+    def med(rows, column, fmt=value):
+        x = [num(r[column]) for r in rows.values()]
+        return f"{fmt(statistics.median(x))} ({fmt(min(x))}–{fmt(max(x))})"
+
+    def versus(label, rows, column, fmt=value):
+        if label == reference:
+            return ""
+        d = paired_seeds(rows[reference], rows[label], column, np.random.default_rng(0))
+        return f"{fmt(d['median_diff'])} [{fmt(d['ci_low'])}, {fmt(d['ci_high'])}], p = {p_value(d['p'])}"
+
+    out = []
+    for label in arms:
+        rows = trials[label]
+        stood = sum(r["outcome"] in ("stood", "quiet") for r in rows.values())
+        quiet = sum(r["outcome"] == "quiet" for r in rows.values())
+        tilts = [tilt[(label, s)] for s in rows if (label, s) in tilt]
+        out.append([label, f"{stood}/{len(rows)}", str(quiet), med(side[label], "lateral_offset_max_mm"),
+                    versus(label, side, "lateral_offset_max_mm"), med(side[label], "lateral_offset_median_mm"),
+                    med(side[label], "load_share_median", share), med(rows, "settled_foot_slip", mm),
+                    versus(label, trials, "settled_foot_slip", mm),
+                    f"{value(statistics.median(tilts))} ({value(min(tilts))}–{value(max(tilts))})" if tilts else "–"])
+    return table(["arm", "stood", "quiet", "CoM sideways, largest, mm", f"paired vs {reference}",
+                  "CoM sideways, median, mm", "load on the more loaded foot, share", "settled slip, mm",
+                  f"paired vs {reference}", "foot tilt, largest, °"], out)
+
+
 LEARNING_CURVE_STATS = "learning_curve_myofullbody_1M_ratio_80_4_stats.csv"
 EXO_MECHANISMS = "exo_mechanisms_myofullbody_forward_20.5Ns_20seeds.csv"
 MS_DEFAULTS_60S = "ms-human-700 defaults (0.6 s + 0.2 s terminal, 0.12 s execution, λ 3, 24 particles), 60 s"
@@ -700,6 +750,9 @@ ARM_N = f"cost.pelvis_tilt=1000 cost.imitation=100 cost.heading=100 {HELD}"
 ARM_P = f"noslip_iterations=10 {ARM_M}"
 ARM_Q = f"noslip_iterations=10 cost.pelvis_tilt=1000 cost.imitation=100 planner.rollout_noslip=false {HELD}"
 ARM_R = f"{ARM_Q.removesuffix(HELD)}cost.foot_tilt=10000 {HELD}"
+ARM_QP = ARM_Q.removesuffix(f" {HELD}")
+ARM_QS = f"{ARM_QP} spread subtalar_angle_r=0.01 subtalar_angle_l=0.01"
+ARM_QT = ARM_Q.replace("cost.pelvis_tilt=1000", "cost.pelvis_tilt=3000")
 
 TABLES = {
     "feet_myofullbody_5s": lambda: contact_arms("contact_quiet_standing_myofullbody_5s_summary.csv", None, {
@@ -875,6 +928,10 @@ TABLES = {
         "Cn": "foot_roll_noslip_crouched_myofullbody_60s.csv", "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
     "posture_contact_c_myofullbody_60s": lambda: pilot_trials({
         "C": ("posture_contact_c_myofullbody_60s.csv", ARM_C)}),
+    "sideways_balance_myofullbody_5s": lambda: sideways_arms(
+        "posture_sideways_myofullbody_5s.csv", "sideways_balance_myofullbody_5s.csv",
+        "foot_roll_sideways_myofullbody_5s.csv",
+        {"Q": ARM_Q, "Qp": ARM_QP, "Qs": ARM_QS}),
     "posture_ms-human-700_5s": lambda: posture_arms(
         "posture_ms-human-700_5s_summary.csv",
         ("contact_quiet_standing_ms-human-700_5s.csv", "posture_ms-human-700_5s.csv"),
