@@ -476,10 +476,15 @@ def paired_settings(arms: dict[str, str], seeds: range, cpu_seeds: range | None 
     stood (95 % Wilson interval, the seeds), the seeds lost and saved, the exact McNemar p,
     the standing time's mean difference (t interval, Wilcoxon p) and the CPU seconds a trial
     (mean and range, over cpu_seeds if given). An arm that ran fewer seeds is counted
-    over its own and not paired. arms: label -> rows file."""
+    over its own and not paired. arms: label -> rows file, or (rows file, the arm's name as
+    benchmarks/quiet_standing.py gives it) for a file that holds several arms."""
+    from quiet_standing import arm_of
+
     from hbc.analysis.statistics import wilson
     wanted = {str(s) for s in seeds}
-    trials = {label: {r["seed"]: r for r in read(name) if r["seed"] in wanted} for label, name in arms.items()}
+    trials = {label: {r["seed"]: r for r in read(name if isinstance(name, str) else name[0])
+                      if r["seed"] in wanted and (isinstance(name, str) or arm_of(r) == name[1])}
+              for label, name in arms.items()}
     reference = next(iter(arms))
     out = []
     for label, rows in trials.items():
@@ -928,6 +933,18 @@ TABLES = {
         "Cn": "foot_roll_noslip_crouched_myofullbody_60s.csv", "P": "foot_roll_noslip_myofullbody_60s_pilot.csv"}),
     "posture_contact_c_myofullbody_60s": lambda: pilot_trials({
         "C": ("posture_contact_c_myofullbody_60s.csv", ARM_C)}),
+    "posture_held_feet_myofullbody_60s": lambda: paired_settings(
+        {"C": "posture_contact_c_myofullbody_60s.csv", "Q": ("posture_held_feet_myofullbody_60s.csv", ARM_Q),
+         "Qt": ("posture_held_feet_myofullbody_60s.csv", ARM_QT)},
+        range(101, 121)),
+    "posture_held_feet_myofullbody_60s_trials": lambda: pilot_trials({
+        "Q": ("posture_held_feet_myofullbody_60s.csv", ARM_Q)}),
+    "posture_held_feet_qt_myofullbody_60s_trials": lambda: pilot_trials({
+        "Qt": ("posture_held_feet_myofullbody_60s.csv", ARM_QT)}),
+    "posture_pelvis_tilt_held_myofullbody_5s": lambda: posture_arms(
+        "posture_pelvis_tilt_held_myofullbody_5s_summary.csv",
+        ("posture_sideways_myofullbody_5s.csv", "posture_pelvis_tilt_held_myofullbody_5s.csv"),
+        {"Q": ARM_Q, "Qt": ARM_QT}, slip_paired=True, more=True),
     "sideways_balance_myofullbody_5s": lambda: sideways_arms(
         "posture_sideways_myofullbody_5s.csv", "sideways_balance_myofullbody_5s.csv",
         "foot_roll_sideways_myofullbody_5s.csv",
