@@ -12,12 +12,11 @@ the vertical, and the subtalar angle's largest change. One row per trial and foo
 appended to --out.
 """
 
-import argparse
 import os
 import sys
 
 import numpy as np
-from rows import read_rows, write_rows
+from rows import add_rows, frames_parser, parse_frames, read_frames
 
 SIDES = {"r": "right", "l": "left"}
 
@@ -52,20 +51,12 @@ def foot_motion(model, qpos, time, cop, points, side: str, settle: float) -> dic
 
 
 def trial_rows(path: str, model_name: str, label: str) -> list[dict]:
-    import json
-
-    import pyarrow.parquet as pq
-
     from hbc.model.build import load_model
     from hbc.trial.standing import SETTLE_TIME
 
-    table = pq.read_table(path)
-    names = json.loads(table.schema.metadata[b"hbc.support_points"])
-    t = table.select(["time", "qpos", "support_points", "right_cop_x", "right_cop_y", "left_cop_x",
-                      "left_cop_y"]).to_pydict()
+    names, t, points = read_frames(path, ["qpos", "right_cop_x", "right_cop_y", "left_cop_x", "left_cop_y"])
     time = np.asarray(t["time"])
     qpos = np.asarray(t["qpos"])
-    points = np.asarray(t["support_points"], float).reshape(len(time), len(names), 3)
     model = load_model(model_name)
     rows = []
     for side, word in SIDES.items():
@@ -77,17 +68,11 @@ def trial_rows(path: str, model_name: str, label: str) -> list[dict]:
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("frames", nargs="+")
+    ap = frames_parser(__doc__, "results/foot_roll.csv")
     ap.add_argument("--model", default="myofullbody")
-    ap.add_argument("--label", default="", help="the arm the frames come from, as the rows should say")
-    ap.add_argument("--out", default="results/foot_roll.csv")
-    a = ap.parse_args()
-    missing = [f for f in a.frames if not os.path.isfile(f)]
-    if missing:
-        ap.error(f"no frames file {missing[0]}")
+    a = parse_frames(ap)
     rows = [r for f in a.frames for r in trial_rows(f, a.model, a.label)]
-    write_rows(a.out, (read_rows(a.out) if os.path.exists(a.out) else []) + rows)
+    add_rows(a.out, rows)
     for r in rows:
         print(f"{r['frames']} {r['foot']}: points moved {r['point_move_max_mm']:.1f} mm, sole slid "
               f"{r['sole_slide_max_mm']:.1f} mm, tilted {r['foot_tilt_max_deg']:.1f}°, turned "

@@ -1,7 +1,8 @@
 """What the trial benchmarks share: seed lists, per-trial rows appended to a CSV as they finish,
-and CSV rows read and written whole."""
+CSV rows read and written whole, and the command line and reading of trials' frames files."""
 
 import csv
+import os
 import time
 from concurrent.futures import as_completed
 from pathlib import Path
@@ -112,6 +113,49 @@ def read_rows(path) -> list[dict]:
     """A CSV's rows as dicts of strings."""
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
+
+
+def add_rows(path, rows: list[dict]) -> None:
+    """rows appended to the CSV at path (written whole again, as write_rows does; a new file if
+    there is none)."""
+    write_rows(path, (read_rows(path) if os.path.exists(path) else []) + rows)
+
+
+def frames_parser(doc: str, out: str):
+    """The command line of a benchmark that reads trials' frames files (`standing_rate.py
+    --frames`): the files, --label (the arm, as the rows should say) and --out (CSV, default out);
+    parse it with parse_frames."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("frames", nargs="+")
+    ap.add_argument("--label", default="", help="the arm the frames come from, as the rows should say")
+    ap.add_argument("--out", default=out)
+    return ap
+
+
+def parse_frames(ap):
+    """frames_parser's arguments, a missing frames file refused (exit 2) before any is read."""
+    a = ap.parse_args()
+    missing = [f for f in a.frames if not os.path.isfile(f)]
+    if missing:
+        ap.error(f"no frames file {missing[0]}")
+    return a
+
+
+def read_frames(path, columns: list[str]) -> tuple[list[str], dict, object]:
+    """A frames file's support point names, the columns asked for (lists, by name), and the
+    support points as an (n, k, 3) array."""
+    import json
+
+    import numpy as np
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(path)
+    names = json.loads(table.schema.metadata[b"hbc.support_points"])
+    t = table.select(list(dict.fromkeys(["time", "support_points", *columns]))).to_pydict()
+    points = np.asarray(t["support_points"], float).reshape(len(t["time"]), len(names), 3)
+    return names, t, points
 
 
 def write_rows(path, rows: list[dict]) -> None:

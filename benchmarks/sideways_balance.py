@@ -12,12 +12,11 @@ the more loaded foot (0.5 is even; frames where the feet carry nothing are left 
 per trial, appended to --out.
 """
 
-import argparse
 import os
 import sys
 
 import numpy as np
-from rows import read_rows, write_rows
+from rows import add_rows, frames_parser, parse_frames, read_frames
 
 
 def sideways(right_points, left_points, com_xy, right_fz, left_fz) -> dict:
@@ -37,18 +36,12 @@ def sideways(right_points, left_points, com_xy, right_fz, left_fz) -> dict:
 
 
 def trial_row(path: str, label: str) -> dict:
-    import json
-
-    import pyarrow.parquet as pq
-
     from hbc.trial.standing import SETTLE_TIME
 
-    table = pq.read_table(path)
-    names = json.loads(table.schema.metadata[b"hbc.support_points"])
-    t = table.select(["time", "com_x", "com_y", "support_points", "right_fz", "left_fz"]).to_pydict()
+    names, t, points = read_frames(path, ["com_x", "com_y", "right_fz", "left_fz"])
     time = np.asarray(t["time"])
     i0 = int(np.searchsorted(time, SETTLE_TIME))
-    points = np.asarray(t["support_points"], float).reshape(len(time), len(names), 3)[i0:]
+    points = points[i0:]
     right = [k for k, n in enumerate(names) if n.endswith("_r")]
     left = [k for k, n in enumerate(names) if n.endswith("_l")]
     com = np.column_stack([t["com_x"], t["com_y"]])[i0:]
@@ -58,16 +51,9 @@ def trial_row(path: str, label: str) -> dict:
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("frames", nargs="+")
-    ap.add_argument("--label", default="", help="the arm the frames come from, as the rows should say")
-    ap.add_argument("--out", default="results/sideways_balance.csv")
-    a = ap.parse_args()
-    missing = [f for f in a.frames if not os.path.isfile(f)]
-    if missing:
-        ap.error(f"no frames file {missing[0]}")
+    a = parse_frames(frames_parser(__doc__, "results/sideways_balance.csv"))
     rows = [trial_row(f, a.label) for f in a.frames]
-    write_rows(a.out, (read_rows(a.out) if os.path.exists(a.out) else []) + rows)
+    add_rows(a.out, rows)
     for r in rows:
         print(f"{r['frames']}: CoM {r['lateral_offset_median_mm']:.1f} mm to the side (median, largest "
               f"{r['lateral_offset_max_mm']:.1f}), {100 * r['load_share_median']:.0f} % on the more loaded foot")

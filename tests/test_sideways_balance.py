@@ -42,3 +42,14 @@ def test_the_load_share_is_the_more_loaded_foots_and_skips_unloaded_frames():
     left_fz = np.array([700.0, 300.0, 0.0, 800.0, 900.0])
     out = sideways(right, left, np.zeros((5, 2)), right_fz, left_fz)
     assert out["load_share_median"] == pytest.approx(np.median([0.7, 0.7, 0.8, 0.9]))
+
+
+def test_a_missing_frames_file_is_refused_before_any_is_read(tmp_path):
+    import subprocess
+
+    script = Path(__file__).resolve().parents[1] / "benchmarks" / "sideways_balance.py"
+    out = tmp_path / "run" / "sideways.csv"
+    done = subprocess.run([sys.executable, str(script), str(tmp_path / "none.parquet"), "--out", str(out)],
+                          capture_output=True, text=True, cwd=script.parent)
+    assert done.returncode == 2 and "no frames file" in done.stderr.strip().splitlines()[-1]
+    assert not out.parent.exists()

@@ -700,15 +700,14 @@ def sideways_arms(rows_file: str, sideways_file: str, roll_file: str, arms: dict
     from quiet_standing import arm_of
     from quiet_standing import paired as paired_seeds
 
-    def by_seed(rows):
-        return {int(re.search(r"seed(\d+)", r["frames"])[1]): r for r in rows}
+    def seed_of(reading):
+        return int(re.search(r"seed(\d+)", reading["frames"])[1])
 
     trials = {label: {int(r["seed"]): r for r in read(rows_file) if arm_of(r) == arm} for label, arm in arms.items()}
-    side = {label: by_seed(r for r in read(sideways_file) if r["label"] == label) for label in arms}
+    side = {label: {seed_of(r): r for r in read(sideways_file) if r["label"] == label} for label in arms}
     tilt = {}
     for r in read(roll_file):
-        seed = int(re.search(r"seed(\d+)", r["frames"])[1])
-        key = (r["label"], seed)
+        key = (r["label"], seed_of(r))
         tilt[key] = max(tilt.get(key, -math.inf), num(r["foot_tilt_max_deg"]))
     reference = next(iter(arms))
     mm = lambda x: value(x, 1000.0)  # noqa: E731
